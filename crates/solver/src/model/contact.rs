@@ -1,0 +1,81 @@
+//! Wheel–rail contact parameters (paper §2.3, SPEC §3.3).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Checker;
+
+/// A wheel or rail profile: a built-in name, or points given inline (two columns, mm), or a file
+/// (the command line reads files and turns them into points before the solver sees the model).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum ProfileSpec {
+    /// A built-in profile: wheels `LMA`, `S1002`; rails `CHN60`, `60E1`.
+    Builtin(String),
+    /// A profile file, two columns in mm (see the profile conventions in the README).
+    File {
+        /// Path of the file, relative to the model file.
+        file: String,
+    },
+    /// Profile points in mm.
+    Points {
+        /// Name shown in outputs.
+        name: String,
+        /// `[[y_mm, z_mm], …]` in the built-in profile's conventions.
+        points_mm: Vec<[f64; 2]>,
+    },
+}
+
+impl ProfileSpec {
+    /// Display name of the profile.
+    pub fn name(&self) -> &str {
+        match self {
+            ProfileSpec::Builtin(n) => n,
+            ProfileSpec::File { file } => file,
+            ProfileSpec::Points { name, .. } => name,
+        }
+    }
+}
+
+/// Hertz contact constant G = coefficient · r^exponent (Eq. 25), m/N^(2/3), r in m.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HertzConstant {
+    /// Coefficient, m/N^(2/3) (3.86e-8 for LM-type treads).
+    pub coefficient: f64,
+    /// Exponent of the rolling radius (−0.115).
+    pub exponent: f64,
+}
+
+/// Wheel–rail contact.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactParams {
+    /// Wheel profile (default `LMA`).
+    pub wheel_profile: ProfileSpec,
+    /// Rail profile (default `CHN60`), uncanted; the track's cant is applied.
+    pub rail_profile: ProfileSpec,
+    /// Coulomb friction coefficient μ.
+    pub friction: f64,
+    /// Young's modulus of wheel and rail steel, Pa (Hertz ellipse).
+    pub young_modulus_pa: f64,
+    /// Poisson's ratio of wheel and rail steel.
+    pub poisson: f64,
+    /// Shear modulus of wheel and rail steel, Pa (Kalker coefficients).
+    pub shear_modulus_pa: f64,
+    /// Hertz normal-spring constant (Eq. 25).
+    pub hertz: HertzConstant,
+}
+
+impl ContactParams {
+    /// Validate every field, naming the key and the allowed range.
+    pub fn check(&self, c: &mut Checker) {
+        c.range("friction", self.friction, 0.0, 1.0);
+        c.range("young_modulus_pa", self.young_modulus_pa, 1e10, 1e12);
+        c.range("poisson", self.poisson, 0.0, 0.5);
+        c.range("shear_modulus_pa", self.shear_modulus_pa, 1e9, 5e11);
+        c.scope("hertz", |c| {
+            c.range("coefficient", self.hertz.coefficient, 1e-9, 1e-6);
+            c.range("exponent", self.hertz.exponent, -1.0, 1.0);
+        });
+    }
+}

@@ -1,0 +1,92 @@
+//! Limits of the ten derailment criteria (paper §3, SPEC §4) and of the derailment detector
+//! (SPEC §3.6).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Checker;
+
+/// Limits of the safety criteria. `None` for `wheel_rise_mm` / `contact_position_mm` means "derive
+/// from the wheel profile" (flange height; steepest flank and end of tread).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriteriaLimits {
+    /// (1) Nadal single-wheel L/V limit.
+    pub nadal: f64,
+    /// (2) Weinstock axle-sum L/V limit.
+    pub axle_sum: f64,
+    /// L/V level above which the duration criteria (3) and (4) count.
+    pub lv_duration_level: f64,
+    /// (3) L/V time-duration limit (JNR), s.
+    pub lv_time_s: f64,
+    /// (4) L/V distance-duration limit (FRA), m.
+    pub lv_distance_m: f64,
+    /// (5) Bogie-side-sum L/V limit.
+    pub bogie_side: f64,
+    /// (6) Prud'homme: constant term of the axle lateral-force limit 10 + P0/3, kN.
+    pub prudhomme_constant_kn: f64,
+    /// (6) Prud'homme: divisor of the static axle load P0 (kN), i.e. 3 in 10 + P0/3.
+    pub prudhomme_axle_load_divisor: f64,
+    /// (6) Prud'homme sliding-mean window length, m.
+    pub prudhomme_window_m: f64,
+    /// (7) Wheel unloading ΔV/V limit.
+    pub unloading: f64,
+    /// (8) Overturning coefficient limit.
+    pub overturning: f64,
+    /// (9) Wheel rise limit, mm (LMA: 28.272; `null`: the wheel's flange height).
+    pub wheel_rise_mm: Option<f64>,
+    /// (10) Contact-position limits on the wheel `[min, max]`, mm from the rolling circle, negative
+    /// toward the flange (LMA: [−38.875, 57.0]; `null`: steepest flank and end of tread).
+    pub contact_position_mm: Option<[f64; 2]>,
+    /// Ratios with the vertical force P are evaluated only while P ≥ this fraction of P0.
+    pub min_load_fraction: f64,
+}
+
+impl CriteriaLimits {
+    /// Validate every field, naming the key and the allowed range.
+    pub fn check(&self, c: &mut Checker) {
+        c.range("nadal", self.nadal, 0.05, 5.0);
+        c.range("axle_sum", self.axle_sum, 0.05, 10.0);
+        c.range("lv_duration_level", self.lv_duration_level, 0.05, 5.0);
+        c.range("lv_time_s", self.lv_time_s, 1e-4, 10.0);
+        c.range("lv_distance_m", self.lv_distance_m, 1e-3, 100.0);
+        c.range("bogie_side", self.bogie_side, 0.05, 5.0);
+        c.range("prudhomme_constant_kn", self.prudhomme_constant_kn, 0.0, 100.0);
+        c.range("prudhomme_axle_load_divisor", self.prudhomme_axle_load_divisor, 0.5, 20.0);
+        c.range("prudhomme_window_m", self.prudhomme_window_m, 0.0, 20.0);
+        c.range("unloading", self.unloading, 0.05, 1.0);
+        c.range("overturning", self.overturning, 0.05, 1.0);
+        if let Some(v) = self.wheel_rise_mm {
+            c.range("wheel_rise_mm", v, 0.5, 60.0);
+        }
+        if let Some([lo, hi]) = self.contact_position_mm {
+            c.range("contact_position_mm[0]", lo, -80.0, 0.0);
+            c.range("contact_position_mm[1]", hi, 0.0, 80.0);
+        }
+        c.range("min_load_fraction", self.min_load_fraction, 0.0, 0.5);
+    }
+}
+
+/// Dynamic derailment detection (SPEC §3.6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct DerailmentParams {
+    /// Overturning: rise of a windward wheel above the rail head (with all windward wheels of its
+    /// bogie out of contact) that counts as overturning, mm.
+    pub overturn_lift_mm: f64,
+    /// Overturning: car-body roll relative to the track beyond which the car counts as tipped over,
+    /// degrees (`null`: the static tipping angle of the vehicle, atan(half contact spacing / CoG height)).
+    pub tipping_roll_deg: Option<f64>,
+    /// Flange climb: margin by which the flange tip must be above the rail top, mm.
+    pub flange_climb_margin_mm: f64,
+}
+
+impl DerailmentParams {
+    /// Validate every field, naming the key and the allowed range.
+    pub fn check(&self, c: &mut Checker) {
+        c.range("overturn_lift_mm", self.overturn_lift_mm, 1.0, 1000.0);
+        if let Some(v) = self.tipping_roll_deg {
+            c.range("tipping_roll_deg", v, 1.0, 89.0);
+        }
+        c.range("flange_climb_margin_mm", self.flange_climb_margin_mm, 0.0, 50.0);
+    }
+}

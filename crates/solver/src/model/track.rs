@@ -1,0 +1,218 @@
+//! Track parameters (paper §2.2, SPEC §3.2): CHN60 rails as Timoshenko beams on discrete fasteners,
+//! sleepers, two ballast bodies per sleeper and a viscoelastic subgrade. Default set:
+//! `rail_CHN60` and `set_A_Zhai_book_typical` from `data/track_ballasted.json`.
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::Checker;
+
+/// Which track the vehicle runs on.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TrackKind {
+    /// Flexible ballasted track (default): rails, pads, sleepers, ballast, subgrade.
+    Ballasted,
+    /// Rails fixed in space (fast exploration and tests).
+    Rigid,
+}
+
+impl std::fmt::Display for TrackKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            TrackKind::Ballasted => "ballasted",
+            TrackKind::Rigid => "rigid",
+        })
+    }
+}
+
+/// Rail cross-section and material (one rail).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RailParams {
+    /// Young's modulus, Pa.
+    pub young_modulus_pa: f64,
+    /// Shear modulus, Pa.
+    pub shear_modulus_pa: f64,
+    /// Density, kg/m³.
+    pub density_kg_m3: f64,
+    /// Cross-section area, m².
+    pub area_m2: f64,
+    /// Second moment of area for vertical bending (about the horizontal axis), m⁴.
+    pub i_vertical_m4: f64,
+    /// Second moment of area for lateral bending (about the vertical axis), m⁴.
+    pub i_lateral_m4: f64,
+    /// Polar moment of inertia of the section (rotary inertia in torsion per unit ρ), m⁴.
+    pub i_polar_m4: f64,
+    /// Torsional stiffness G·K of the section, N·m².
+    pub torsional_stiffness_nm2: f64,
+    /// Timoshenko shear coefficient for vertical bending (κ_z).
+    pub shear_coefficient_vertical: f64,
+    /// Timoshenko shear coefficient for lateral bending (κ_y).
+    pub shear_coefficient_lateral: f64,
+    /// Depth of the torsion (shear) centre below the top of the rail head, m.
+    pub torsion_centre_depth_m: f64,
+    /// Vertical distance from the torsion centre down to the fastener reaction points (rail foot), m.
+    pub foot_below_torsion_centre_m: f64,
+    /// Half lateral distance between the two vertical reaction points of the fastener under the foot, m.
+    pub foot_reaction_half_width_m: f64,
+}
+
+/// Rail pad / fastener, per rail seat (one rail on one sleeper).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FastenerParams {
+    /// Vertical stiffness, N/m.
+    pub kv_n_per_m: f64,
+    /// Vertical damping, N·s/m.
+    pub cv_ns_per_m: f64,
+    /// Lateral stiffness, N/m.
+    pub kh_n_per_m: f64,
+    /// Lateral damping, N·s/m.
+    pub ch_ns_per_m: f64,
+}
+
+/// Sleeper (rigid; lateral, vertical and roll motion, Eqs. 19–21).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SleeperParams {
+    /// Sleeper spacing (pitch), m.
+    pub spacing_m: f64,
+    /// Mass of one sleeper, kg.
+    pub mass_kg: f64,
+    /// Roll moment of inertia, kg·m².
+    pub roll_inertia_kgm2: f64,
+    /// Half distance between the centres of the left and right ballast bodies under the sleeper (d_b), m.
+    pub ballast_half_distance_m: f64,
+    /// Half height of the sleeper (b_s): lever arm of the lateral forces at its top and bottom, m.
+    pub half_height_m: f64,
+    /// Lateral stiffness of the ballast shoulder resisting sleeper lateral motion, N/m.
+    pub lateral_kh_n_per_m: f64,
+    /// Lateral damping of the ballast shoulder, N·s/m.
+    pub lateral_ch_ns_per_m: f64,
+}
+
+/// Ballast body (two per sleeper) and subgrade.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BallastParams {
+    /// Mass of one ballast body (under one rail seat), kg.
+    pub mass_kg: f64,
+    /// Vertical stiffness between sleeper and ballast body, N/m.
+    pub kv_n_per_m: f64,
+    /// Vertical damping between sleeper and ballast body, N·s/m.
+    pub cv_ns_per_m: f64,
+    /// Shear stiffness between adjacent ballast bodies, N/m.
+    pub shear_k_n_per_m: f64,
+    /// Shear damping between adjacent ballast bodies, N·s/m.
+    pub shear_c_ns_per_m: f64,
+    /// Subgrade stiffness under one ballast body, N/m.
+    pub subgrade_k_n_per_m: f64,
+    /// Subgrade damping under one ballast body, N·s/m.
+    pub subgrade_c_ns_per_m: f64,
+}
+
+/// Track window travelling with the vehicle: one periodic track section (a ring of sleepers) per
+/// bogie; the bogie runs round it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindowParams {
+    /// Sleepers in the ring under each bogie (ring length = sleepers × spacing).
+    pub sleepers_per_ring: u32,
+    /// Highest Fourier harmonic of the rail modes, as a fraction of the sleeper Nyquist harmonic
+    /// (1.0: shortest rail wavelength = two sleeper spacings).
+    pub mode_cutoff_per_nyquist: f64,
+    /// Position of the leading wheelset of each bogie within a sleeper bay at t = 0, as a fraction of
+    /// the sleeper spacing past a sleeper (0.5 = mid-span).
+    pub start_offset_per_spacing: f64,
+}
+
+/// The whole track.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrackParams {
+    /// `ballasted` (default) or `rigid`.
+    pub kind: TrackKind,
+    /// Name of the parameter set.
+    pub name: String,
+    /// Where the numbers come from.
+    pub source: String,
+    /// Track gauge, m, measured `gauge_depth_m` below the top of rail.
+    pub gauge_m: f64,
+    /// Depth below the rail top at which the gauge is measured, m.
+    pub gauge_depth_m: f64,
+    /// Rail cant (inward inclination), as tan: 1/40 = 0.025.
+    pub rail_cant: f64,
+    /// Rails.
+    pub rail: RailParams,
+    /// Fasteners.
+    pub fastener: FastenerParams,
+    /// Sleepers.
+    pub sleeper: SleeperParams,
+    /// Ballast and subgrade.
+    pub ballast: BallastParams,
+    /// Track window.
+    pub window: WindowParams,
+}
+
+impl TrackParams {
+    /// Validate every field, naming the key and the allowed range.
+    pub fn check(&self, c: &mut Checker) {
+        c.range("gauge_m", self.gauge_m, 0.9, 1.8);
+        c.range("gauge_depth_m", self.gauge_depth_m, 0.0, 0.03);
+        c.range("rail_cant", self.rail_cant, 0.0, 0.1);
+        c.scope("rail", |c| {
+            let r = &self.rail;
+            c.positive("young_modulus_pa", r.young_modulus_pa);
+            c.positive("shear_modulus_pa", r.shear_modulus_pa);
+            c.positive("density_kg_m3", r.density_kg_m3);
+            c.positive("area_m2", r.area_m2);
+            c.positive("i_vertical_m4", r.i_vertical_m4);
+            c.positive("i_lateral_m4", r.i_lateral_m4);
+            c.positive("i_polar_m4", r.i_polar_m4);
+            c.positive("torsional_stiffness_nm2", r.torsional_stiffness_nm2);
+            c.range("shear_coefficient_vertical", r.shear_coefficient_vertical, 0.1, 1.0);
+            c.range("shear_coefficient_lateral", r.shear_coefficient_lateral, 0.1, 1.0);
+            c.range("torsion_centre_depth_m", r.torsion_centre_depth_m, 0.0, 0.2);
+            c.range("foot_below_torsion_centre_m", r.foot_below_torsion_centre_m, 0.0, 0.2);
+            c.range("foot_reaction_half_width_m", r.foot_reaction_half_width_m, 0.0, 0.1);
+        });
+        c.scope("fastener", |c| {
+            let f = &self.fastener;
+            c.positive("kv_n_per_m", f.kv_n_per_m);
+            c.non_negative("cv_ns_per_m", f.cv_ns_per_m);
+            c.positive("kh_n_per_m", f.kh_n_per_m);
+            c.non_negative("ch_ns_per_m", f.ch_ns_per_m);
+        });
+        c.scope("sleeper", |c| {
+            let s = &self.sleeper;
+            c.range("spacing_m", s.spacing_m, 0.3, 1.0);
+            c.positive("mass_kg", s.mass_kg);
+            c.positive("roll_inertia_kgm2", s.roll_inertia_kgm2);
+            c.range("ballast_half_distance_m", s.ballast_half_distance_m, 0.3, 1.5);
+            c.range("half_height_m", s.half_height_m, 0.0, 0.3);
+            c.positive("lateral_kh_n_per_m", s.lateral_kh_n_per_m);
+            c.non_negative("lateral_ch_ns_per_m", s.lateral_ch_ns_per_m);
+        });
+        c.scope("ballast", |c| {
+            let b = &self.ballast;
+            c.positive("mass_kg", b.mass_kg);
+            c.positive("kv_n_per_m", b.kv_n_per_m);
+            c.non_negative("cv_ns_per_m", b.cv_ns_per_m);
+            c.non_negative("shear_k_n_per_m", b.shear_k_n_per_m);
+            c.non_negative("shear_c_ns_per_m", b.shear_c_ns_per_m);
+            c.positive("subgrade_k_n_per_m", b.subgrade_k_n_per_m);
+            c.non_negative("subgrade_c_ns_per_m", b.subgrade_c_ns_per_m);
+        });
+        c.scope("window", |c| {
+            let w = &self.window;
+            if !(8..=512).contains(&w.sleepers_per_ring) {
+                c.fail(
+                    "sleepers_per_ring",
+                    format!("must be in 8..=512, got {}", w.sleepers_per_ring),
+                );
+            }
+            c.range("mode_cutoff_per_nyquist", w.mode_cutoff_per_nyquist, 0.25, 4.0);
+            c.range("start_offset_per_spacing", w.start_offset_per_spacing, 0.0, 1.0);
+        });
+    }
+}

@@ -1,0 +1,214 @@
+//! What a run produced. An outcome is not an error (STYLE §5): a derailed or diverged run is an
+//! [`Outcome`] with its [`RunStatus`], its criteria and peaks up to the moment it stopped.
+
+use serde::{Deserialize, Serialize};
+
+use crate::scenario::Scenario;
+
+/// The eleven criterion keys, in the paper's order (§3), then the dynamic derailment outcome.
+pub const CRITERIA: [&str; 11] = [
+    "nadal",
+    "axle_sum",
+    "lv_time",
+    "lv_distance",
+    "bogie_side",
+    "prudhomme",
+    "unloading",
+    "overturning",
+    "wheel_rise",
+    "contact_position",
+    "derailment",
+];
+
+/// How a run ended.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "status", rename_all = "snake_case")]
+pub enum RunStatus {
+    /// The run reached its end time.
+    Completed,
+    /// The vehicle derailed (SPEC §3.6); the run stopped there unless told to continue.
+    Derailed {
+        /// `overturning` or `flange_climb`.
+        mode: DerailmentMode,
+        /// Time of derailment, s.
+        at_s: f64,
+        /// Wheel that triggered the detection, e.g. `w1 L`.
+        wheel: String,
+    },
+    /// The numerical solution left physical bounds (NaN or beyond limits). Never a number in a
+    /// boundary.
+    Diverged {
+        /// Time at which divergence was detected, s.
+        at_s: f64,
+        /// What went out of bounds.
+        reason: String,
+    },
+}
+
+/// Mode of derailment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DerailmentMode {
+    /// Windward wheels lifted off, vehicle rolling over the leeward rail.
+    Overturning,
+    /// A flange climbed over the rail head.
+    FlangeClimb,
+}
+
+/// A criterion limit: a single upper value, or a `[min, max]` band (contact position).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Limit {
+    /// Upper limit.
+    Upper(f64),
+    /// Allowed band `[min, max]`.
+    Band([f64; 2]),
+    /// A yes/no outcome (derailment).
+    None,
+}
+
+/// Result of one criterion over a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct CriterionResult {
+    /// Extreme value over the run (`null` when the criterion could not be evaluated, e.g. every
+    /// wheel unloaded below the evaluation threshold). Units: as in the key's documentation.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub value: Option<f64>,
+    /// Smallest value (contact position only), mm.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub min: Option<f64>,
+    /// Largest value (contact position only), mm.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub max: Option<f64>,
+    /// The limit.
+    pub limit: Limit,
+    /// Unit of value and limit.
+    pub unit: String,
+    /// Whether the limit was exceeded at any time.
+    pub exceeded: bool,
+    /// Time of the extreme value (for a band: of the value furthest beyond / nearest to its limit), s.
+    pub at_s: Option<f64>,
+    /// Where the extreme value occurred, e.g. `w1 R`, `bogie 1 R side`, `axle 2`.
+    #[serde(rename = "where")]
+    pub location: Option<String>,
+    /// First time the limit was exceeded, s.
+    pub first_exceeded_s: Option<f64>,
+    /// Normalised margin: > 0 exceeded, < 0 safe; value/limit − 1 (band: the worse side, relative
+    /// to that side's limit). `null` when the value is `null`; ±1 for the yes/no derailment.
+    pub margin: Option<f64>,
+    /// Remarks, e.g. how a limit was derived from the wheel profile.
+    #[serde(skip_serializing_if = "Option::is_none", default)]
+    pub note: Option<String>,
+}
+
+/// Derailment summary block.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DerailmentReport {
+    /// Whether the vehicle derailed.
+    pub derailed: bool,
+    /// Mode, if derailed.
+    pub mode: Option<DerailmentMode>,
+    /// Time, if derailed, s.
+    pub at_s: Option<f64>,
+    /// Wheel, if derailed.
+    pub wheel: Option<String>,
+}
+
+/// Peaks of the motion after wind entry.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Peaks {
+    /// Largest car-body roll magnitude, degrees (sign: positive = toward leeward for wind from the left).
+    pub carbody_roll_deg: f64,
+    /// Largest car-body lateral displacement magnitude, mm.
+    pub carbody_lateral_mm: f64,
+    /// Largest wheel–rail normal force of any wheel, N.
+    pub max_normal_force_n: f64,
+}
+
+/// Cost of the run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunStats {
+    /// Time steps taken.
+    pub steps: u64,
+    /// Simulated time, s.
+    pub simulated_s: f64,
+    /// Wall-clock time of the run (including static equilibrium), s.
+    pub wall_s: f64,
+    /// Simulated seconds per wall second.
+    pub real_time_factor: f64,
+}
+
+/// Static equilibrium before the wind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct StaticReport {
+    /// Wheel loads P0, N, order w1L, w1R, w2L, …, w4R.
+    pub wheel_load_n: [f64; 8],
+    /// Total weight of the vehicle / 8, N (the weight share).
+    pub weight_share_n: f64,
+}
+
+/// Everything `simulate --json` prints (SPEC §7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    /// The scenario that was run.
+    pub scenario: Scenario,
+    /// Track kind (`ballasted` or `rigid`).
+    pub track: String,
+    /// How the run ended.
+    pub outcome: RunStatus,
+    /// Static equilibrium.
+    #[serde(rename = "static")]
+    pub static_loads: StaticReport,
+    /// Criteria by key (see [`CRITERIA`]).
+    pub criteria: std::collections::BTreeMap<String, CriterionResult>,
+    /// Derailment.
+    pub derailment: DerailmentReport,
+    /// Peaks.
+    pub peaks: Peaks,
+    /// Run statistics.
+    pub run: RunStats,
+    /// Aerodynamic coefficient set and whether it is an estimate.
+    pub aero: AeroNote,
+}
+
+/// Which aerodynamic coefficients were used.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AeroNote {
+    /// Name of the coefficient set.
+    pub name: String,
+    /// `true`: the coefficients are an estimate, not measured data.
+    pub estimate: bool,
+    /// Remark shown to users.
+    pub note: String,
+}
+
+/// A recorded time history: one row per record time, columns named with units.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct History {
+    /// Column names with units, e.g. `carbody_roll_deg`.
+    pub columns: Vec<String>,
+    /// Rows of values, same length as `columns`.
+    pub rows: Vec<Vec<f64>>,
+}
+
+impl History {
+    /// Index of a column by name.
+    pub fn column(&self, name: &str) -> Option<usize> {
+        self.columns.iter().position(|c| c == name)
+    }
+
+    /// All values of a column.
+    pub fn series(&self, name: &str) -> Option<Vec<f64>> {
+        let i = self.column(name)?;
+        Some(self.rows.iter().map(|r| r[i]).collect())
+    }
+}
+
+/// The result of [`crate::simulate`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Outcome {
+    /// Summary (criteria, peaks, status).
+    pub summary: Summary,
+    /// Time history, when [`crate::Options::history_interval_s`] asked for one.
+    pub history: Option<History>,
+}

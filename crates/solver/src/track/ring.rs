@@ -1,0 +1,1 @@
+//! Periodic ballasted track section (placeholder; see the track issue).

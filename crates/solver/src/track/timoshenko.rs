@@ -1,0 +1,1 @@
+//! Timoshenko beam modal properties (placeholder; see the track issue).
