@@ -1,1 +1,60 @@
-fn main() {}
+//! `xwind`: crosswind safety boundaries of high-speed railway vehicles.
+//!
+//! `main` parses arguments and hands over to [`run`]; errors are printed as one line and give exit
+//! code 2 for bad input, 1 for other failures.
+
+mod args;
+mod bench;
+mod model_io;
+mod output;
+mod simulate_cmd;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+/// An error that is the user's input: exit code 2.
+#[derive(Debug)]
+pub struct BadInput(pub String);
+
+impl std::fmt::Display for BadInput {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for BadInput {}
+
+fn main() -> ExitCode {
+    let cli = match args::Cli::try_parse() {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind;
+            if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
+                print!("{e}");
+                return ExitCode::SUCCESS;
+            }
+            // One line: clap's first line without its "error: " prefix.
+            let text = e.to_string();
+            let first = text.lines().next().unwrap_or("invalid arguments");
+            eprintln!("xwind: {}", first.trim_start_matches("error: "));
+            return ExitCode::from(2);
+        }
+    };
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            let bad = e.downcast_ref::<BadInput>().is_some();
+            eprintln!("xwind: {}", format!("{e:#}").replace('\n', " "));
+            ExitCode::from(if bad { 2 } else { 1 })
+        }
+    }
+}
+
+fn run(cli: args::Cli) -> anyhow::Result<()> {
+    match cli.command {
+        args::Command::Simulate(a) => simulate_cmd::run(a),
+        args::Command::Model(args::ModelCmd::Show(a)) => model_io::show(a),
+        args::Command::Bench(a) => bench::run(a),
+    }
+}

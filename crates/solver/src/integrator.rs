@@ -144,7 +144,15 @@ mod tests {
         fn n_y(&self) -> usize {
             1
         }
-        fn eval(&mut self, _t: f64, q: &[f64], v: &[f64], y: &[f64], a: &mut [f64], yd: &mut [f64]) {
+        fn eval(
+            &mut self,
+            _t: f64,
+            q: &[f64],
+            v: &[f64],
+            y: &[f64],
+            a: &mut [f64],
+            yd: &mut [f64],
+        ) {
             a[0] = -self.w * self.w * q[0] - 2.0 * self.zeta * self.w * v[0];
             yd[0] = -y[0] / self.tau;
         }
@@ -173,7 +181,12 @@ mod tests {
     fn first_order_state_decays_exponentially() {
         let s = run(1.0, 0.0, 0.05, 1e-4, 0.2);
         let exact = (-0.2f64 / 0.05).exp();
-        assert!((s.y[0] - exact).abs() / exact < 1e-3, "y = {} vs {}", s.y[0], exact);
+        assert!(
+            (s.y[0] - exact).abs() / exact < 1e-3,
+            "y = {} vs {}",
+            s.y[0],
+            exact
+        );
     }
 
     #[test]
@@ -186,7 +199,10 @@ mod tests {
         let e1 = (run(w, zeta, 1.0, 4e-4, t).q[0] - exact).abs();
         let e2 = (run(w, zeta, 1.0, 2e-4, t).q[0] - exact).abs();
         let ratio = e1 / e2;
-        assert!(ratio > 3.5, "convergence ratio {ratio} (second order or better expected)");
+        assert!(
+            ratio > 3.5,
+            "convergence ratio {ratio} (second order or better expected)"
+        );
     }
 
     #[test]
@@ -195,6 +211,6 @@ mod tests {
         let stable = run(1.9, 0.0, 1.0, 1.0, 2000.0);
         assert!(stable.q[0].abs() < 10.0);
         let unstable = run(2.1, 0.0, 1.0, 1.0, 2000.0);
-        assert!(!(unstable.q[0].abs() < 1e6));
+        assert!(unstable.q[0].is_nan() || unstable.q[0].abs() >= 1e6);
     }
 }

@@ -1,1 +1,65 @@
-//! placeholder
+//! # xwind-sweep
+//!
+//! Operational safety boundaries of a high-speed railway vehicle in crosswinds (Xiao et al. 2014,
+//! §5): for every grid point (vehicle speed V_T, wind attack angle α_w) and every criterion, the
+//! critical wind speed U_cr at which the criterion first reaches its limit; the warning boundary
+//! B_W (U_cr of `unloading`), the derailment boundary B_D (U_cr of `derailment`) and the safe,
+//! warning and derailment areas A_S, A_W, A_D.
+//!
+//! Main types, in the order a sweep uses them:
+//!
+//! - [`SweepFile`] → [`SweepSpec`]: the sweep definition (JSON, validated; errors name the key).
+//! - [`Simulator`]: "simulate this grid point at this wind" → [`RunRecord`]; [`SolverSimulator`]
+//!   wraps `xwind_solver::simulate`, [`synthetic::SyntheticSimulator`] is a closed-form stand-in
+//!   for tests.
+//! - [`PointSearch`]: the critical-speed search at one point, a plain serializable state machine
+//!   (see [`search`] for the algorithm).
+//! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
+//!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
+//!   ([`Boundaries`], schema in `BOUNDARIES.md`) and `manifest.json` ([`Manifest`]).
+//! - [`Comparison`]: criteria ranked by conservativeness (`xwind compare`).
+//!
+//! The library prints nothing and never reaches into solver internals: it uses only `Model`,
+//! `Scenario`, `Options` and `Outcome`.
+
+pub mod boundaries;
+pub mod compare;
+pub mod error;
+pub mod executor;
+pub mod grid;
+pub mod hash;
+pub mod journal;
+pub mod manifest;
+pub mod overrides;
+pub mod progress;
+pub mod record;
+pub mod search;
+pub mod simulator;
+pub mod spec;
+pub mod synthetic;
+
+pub use boundaries::{Areas, Boundaries, PointBoundaries, Surfaces, SweepTotals};
+pub use compare::{Comparison, ComparisonRow};
+pub use error::{SpecError, SweepError};
+pub use executor::{journal_header, run_sweep, RunOptions, SweepReport};
+pub use grid::GridPoint;
+pub use journal::{Journal, JournalHeader, JournalRecord};
+pub use manifest::Manifest;
+pub use progress::{NoObserver, Observer, Progress};
+pub use record::{CriterionObs, RunRecord};
+pub use search::{
+    CriticalSpeed, Observation, PointSearch, Proposal, SearchConfig, SearchFlag, SearchStatus,
+    SecantVariable, Step, StepMethod, MARGIN_NOISE, WIND_RESOLUTION_MS,
+};
+pub use simulator::{SimulateFn, Simulator, SolverSimulator};
+pub use spec::{
+    CriteriaSelection, GridSection, ModelSection, SimulationSection, SweepFile, SweepSpec,
+    WindRange,
+};
+
+/// Version of this program (the workspace version).
+pub const PROGRAM_VERSION: &str = env!("CARGO_PKG_VERSION");
+
+/// Version of the search algorithm; part of the configuration hash, so that a journal written by
+/// a different algorithm is not replayed.
+pub const SEARCH_VERSION: &str = "illinois-pchip-u2/1";

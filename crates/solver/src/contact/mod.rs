@@ -2,5 +2,7 @@
 //! (Eqs. 24–25), Kalker linear creep with the Hertz ellipse, saturated by Shen–Hedrick–Elkins.
 
 pub mod creep;
+pub mod geometry;
 pub mod hertz;
 pub mod kalker;
+pub mod wheel_rail;

@@ -55,8 +55,18 @@ impl AeroParams {
         c.range("air_density_kg_m3", self.air_density_kg_m3, 0.5, 2.0);
         c.positive("reference_area_m2", self.reference_area_m2);
         c.positive("reference_height_m", self.reference_height_m);
-        c.range("moment_reference_height_m", self.moment_reference_height_m, -1.0, 6.0);
-        c.range("moment_reference_x_m", self.moment_reference_x_m, -30.0, 30.0);
+        c.range(
+            "moment_reference_height_m",
+            self.moment_reference_height_m,
+            -1.0,
+            6.0,
+        );
+        c.range(
+            "moment_reference_x_m",
+            self.moment_reference_x_m,
+            -30.0,
+            30.0,
+        );
         let t = &self.coefficients;
         if t.len() < 2 {
             c.fail("coefficients", "needs at least two rows (β = 0 … 90°)");
@@ -65,7 +75,10 @@ impl AeroParams {
         for (i, r) in t.iter().enumerate() {
             let vals = [r.beta_deg, r.cy, r.cz, r.cmx, r.cmy, r.cmz];
             if vals.iter().any(|v| !v.is_finite()) {
-                c.fail(&format!("coefficients[{i}]"), "all values must be finite numbers");
+                c.fail(
+                    &format!("coefficients[{i}]"),
+                    "all values must be finite numbers",
+                );
                 return;
             }
         }

@@ -50,8 +50,18 @@ impl CriteriaLimits {
         c.range("lv_time_s", self.lv_time_s, 1e-4, 10.0);
         c.range("lv_distance_m", self.lv_distance_m, 1e-3, 100.0);
         c.range("bogie_side", self.bogie_side, 0.05, 5.0);
-        c.range("prudhomme_constant_kn", self.prudhomme_constant_kn, 0.0, 100.0);
-        c.range("prudhomme_axle_load_divisor", self.prudhomme_axle_load_divisor, 0.5, 20.0);
+        c.range(
+            "prudhomme_constant_kn",
+            self.prudhomme_constant_kn,
+            0.0,
+            100.0,
+        );
+        c.range(
+            "prudhomme_axle_load_divisor",
+            self.prudhomme_axle_load_divisor,
+            0.5,
+            20.0,
+        );
         c.range("prudhomme_window_m", self.prudhomme_window_m, 0.0, 20.0);
         c.range("unloading", self.unloading, 0.05, 1.0);
         c.range("overturning", self.overturning, 0.05, 1.0);
@@ -87,6 +97,11 @@ impl DerailmentParams {
         if let Some(v) = self.tipping_roll_deg {
             c.range("tipping_roll_deg", v, 1.0, 89.0);
         }
-        c.range("flange_climb_margin_mm", self.flange_climb_margin_mm, 0.0, 50.0);
+        c.range(
+            "flange_climb_margin_mm",
+            self.flange_climb_margin_mm,
+            0.0,
+            50.0,
+        );
     }
 }

@@ -37,7 +37,11 @@ pub fn ice2_estimate() -> AeroParams {
             continue;
         }
         let f: Vec<&str> = line.split(',').collect();
-        let num = |i: usize| f[i].trim().parse::<f64>().expect("embedded aero csv is numeric");
+        let num = |i: usize| {
+            f[i].trim()
+                .parse::<f64>()
+                .expect("embedded aero csv is numeric")
+        };
         rows.push(AeroRow {
             beta_deg: num(0),
             cy: num(1),

@@ -86,7 +86,11 @@ impl Model {
             let path = e.path().to_string();
             let inner = e.into_inner();
             InputError::new(
-                if path == "." { String::from("(top level)") } else { path },
+                if path == "." {
+                    String::from("(top level)")
+                } else {
+                    path
+                },
                 format!("{inner}"),
             )
         })?;

@@ -170,11 +170,31 @@ impl TrackParams {
             c.positive("i_lateral_m4", r.i_lateral_m4);
             c.positive("i_polar_m4", r.i_polar_m4);
             c.positive("torsional_stiffness_nm2", r.torsional_stiffness_nm2);
-            c.range("shear_coefficient_vertical", r.shear_coefficient_vertical, 0.1, 1.0);
-            c.range("shear_coefficient_lateral", r.shear_coefficient_lateral, 0.1, 1.0);
+            c.range(
+                "shear_coefficient_vertical",
+                r.shear_coefficient_vertical,
+                0.1,
+                1.0,
+            );
+            c.range(
+                "shear_coefficient_lateral",
+                r.shear_coefficient_lateral,
+                0.1,
+                1.0,
+            );
             c.range("torsion_centre_depth_m", r.torsion_centre_depth_m, 0.0, 0.2);
-            c.range("foot_below_torsion_centre_m", r.foot_below_torsion_centre_m, 0.0, 0.2);
-            c.range("foot_reaction_half_width_m", r.foot_reaction_half_width_m, 0.0, 0.1);
+            c.range(
+                "foot_below_torsion_centre_m",
+                r.foot_below_torsion_centre_m,
+                0.0,
+                0.2,
+            );
+            c.range(
+                "foot_reaction_half_width_m",
+                r.foot_reaction_half_width_m,
+                0.0,
+                0.1,
+            );
         });
         c.scope("fastener", |c| {
             let f = &self.fastener;
@@ -188,7 +208,12 @@ impl TrackParams {
             c.range("spacing_m", s.spacing_m, 0.3, 1.0);
             c.positive("mass_kg", s.mass_kg);
             c.positive("roll_inertia_kgm2", s.roll_inertia_kgm2);
-            c.range("ballast_half_distance_m", s.ballast_half_distance_m, 0.3, 1.5);
+            c.range(
+                "ballast_half_distance_m",
+                s.ballast_half_distance_m,
+                0.3,
+                1.5,
+            );
             c.range("half_height_m", s.half_height_m, 0.0, 0.3);
             c.positive("lateral_kh_n_per_m", s.lateral_kh_n_per_m);
             c.non_negative("lateral_ch_ns_per_m", s.lateral_ch_ns_per_m);
@@ -211,8 +236,18 @@ impl TrackParams {
                     format!("must be in 8..=512, got {}", w.sleepers_per_ring),
                 );
             }
-            c.range("mode_cutoff_per_nyquist", w.mode_cutoff_per_nyquist, 0.25, 4.0);
-            c.range("start_offset_per_spacing", w.start_offset_per_spacing, 0.0, 1.0);
+            c.range(
+                "mode_cutoff_per_nyquist",
+                w.mode_cutoff_per_nyquist,
+                0.25,
+                4.0,
+            );
+            c.range(
+                "start_offset_per_spacing",
+                w.start_offset_per_spacing,
+                0.0,
+                1.0,
+            );
         });
     }
 }

@@ -93,6 +93,9 @@ pub struct PrimaryParams {
     pub node_kx_n_per_m: f64,
     /// Lateral stiffness of the rotary-arm node, N/m.
     pub node_ky_n_per_m: f64,
+    /// Longitudinal distance of the rotary-arm node (where the arm meets the bogie frame) from the
+    /// bogie centre, m.
+    pub node_longitudinal_m: f64,
     /// Longitudinal distance of the primary vertical damper from the bogie centre, m.
     pub damper_longitudinal_m: f64,
     /// Half lateral span of the primary vertical dampers, m.
@@ -214,9 +217,19 @@ impl VehicleParams {
         c.scope("wheelset", |c| self.wheelset.check(c));
         c.scope("wheelset_geometry", |c| {
             let g = &self.wheelset_geometry;
-            c.range("nominal_rolling_radius_m", g.nominal_rolling_radius_m, 0.2, 0.7);
+            c.range(
+                "nominal_rolling_radius_m",
+                g.nominal_rolling_radius_m,
+                0.2,
+                0.7,
+            );
             c.range("half_back_to_back_m", g.half_back_to_back_m, 0.4, 0.9);
-            c.range("rolling_circle_from_back_m", g.rolling_circle_from_back_m, 0.03, 0.12);
+            c.range(
+                "rolling_circle_from_back_m",
+                g.rolling_circle_from_back_m,
+                0.03,
+                0.12,
+            );
         });
         c.scope("layout", |c| {
             let l = &self.layout;
@@ -240,6 +253,7 @@ impl VehicleParams {
             c.non_negative("cz_ns_per_m", p.cz_ns_per_m);
             c.non_negative("node_kx_n_per_m", p.node_kx_n_per_m);
             c.non_negative("node_ky_n_per_m", p.node_ky_n_per_m);
+            c.range("node_longitudinal_m", p.node_longitudinal_m, 0.0, 3.0);
             c.range("damper_longitudinal_m", p.damper_longitudinal_m, 0.0, 3.0);
             c.range("damper_half_span_m", p.damper_half_span_m, 0.3, 1.5);
             c.scope("vertical_damper", |c| p.vertical_damper.check(c));
@@ -247,8 +261,18 @@ impl VehicleParams {
         c.scope("secondary", |c| {
             let s = &self.secondary;
             c.range("air_spring_half_span_m", s.air_spring_half_span_m, 0.3, 1.6);
-            c.range("air_spring_top_height_m", s.air_spring_top_height_m, 0.0, 3.0);
-            c.range("air_spring_bottom_height_m", s.air_spring_bottom_height_m, 0.0, 3.0);
+            c.range(
+                "air_spring_top_height_m",
+                s.air_spring_top_height_m,
+                0.0,
+                3.0,
+            );
+            c.range(
+                "air_spring_bottom_height_m",
+                s.air_spring_bottom_height_m,
+                0.0,
+                3.0,
+            );
             if s.air_spring_bottom_height_m > s.air_spring_top_height_m {
                 c.fail(
                     "air_spring_bottom_height_m",
@@ -262,16 +286,41 @@ impl VehicleParams {
             if s.lateral_dampers_per_bogie > 8 {
                 c.fail("lateral_dampers_per_bogie", "must be in 0..=8");
             }
-            c.range("lateral_damper_longitudinal_m", s.lateral_damper_longitudinal_m, 0.0, 3.0);
-            c.range("lateral_damper_bogie_height_m", s.lateral_damper_bogie_height_m, 0.0, 3.0);
-            c.range("lateral_damper_carbody_height_m", s.lateral_damper_carbody_height_m, 0.0, 3.0);
+            c.range(
+                "lateral_damper_longitudinal_m",
+                s.lateral_damper_longitudinal_m,
+                0.0,
+                3.0,
+            );
+            c.range(
+                "lateral_damper_bogie_height_m",
+                s.lateral_damper_bogie_height_m,
+                0.0,
+                3.0,
+            );
+            c.range(
+                "lateral_damper_carbody_height_m",
+                s.lateral_damper_carbody_height_m,
+                0.0,
+                3.0,
+            );
             c.scope("lateral_damper", |c| s.lateral_damper.check(c));
             c.range("antiyaw_half_span_m", s.antiyaw_half_span_m, 0.3, 1.6);
             c.range("antiyaw_height_m", s.antiyaw_height_m, 0.0, 3.0);
             c.scope("antiyaw_damper", |c| s.antiyaw_damper.check(c));
             c.non_negative("traction_rod_kx_n_per_m", s.traction_rod_kx_n_per_m);
-            c.range("traction_rod_bogie_height_m", s.traction_rod_bogie_height_m, 0.0, 3.0);
-            c.range("traction_rod_carbody_height_m", s.traction_rod_carbody_height_m, 0.0, 3.0);
+            c.range(
+                "traction_rod_bogie_height_m",
+                s.traction_rod_bogie_height_m,
+                0.0,
+                3.0,
+            );
+            c.range(
+                "traction_rod_carbody_height_m",
+                s.traction_rod_carbody_height_m,
+                0.0,
+                3.0,
+            );
             c.non_negative("anti_roll_bar_nm_per_rad", s.anti_roll_bar_nm_per_rad);
             c.scope("lateral_bump_stop", |c| {
                 let b = &s.lateral_bump_stop;

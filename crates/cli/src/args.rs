@@ -1,0 +1,108 @@
+//! Command-line arguments (SPEC §7).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// xwind — crosswind safety boundaries of high-speed railway vehicles (Xiao et al. 2014 model).
+#[derive(Debug, Parser)]
+#[command(name = "xwind", version, about, long_about = None)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Run one crosswind simulation and report the criteria.
+    Simulate(SimulateArgs),
+    /// Inspect the model.
+    #[command(subcommand)]
+    Model(ModelCmd),
+    /// Measure performance (real-time factor on one thread), printed as JSON.
+    Bench(BenchArgs),
+}
+
+/// Track kind on the command line.
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum TrackArg {
+    /// Flexible ballasted track (default).
+    Ballasted,
+    /// Rails fixed in space.
+    Rigid,
+}
+
+impl From<TrackArg> for xwind_solver::TrackKind {
+    fn from(t: TrackArg) -> Self {
+        match t {
+            TrackArg::Ballasted => xwind_solver::TrackKind::Ballasted,
+            TrackArg::Rigid => xwind_solver::TrackKind::Rigid,
+        }
+    }
+}
+
+/// `xwind simulate`.
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    /// Vehicle speed V_T, km/h.
+    #[arg(long, default_value_t = 300.0)]
+    pub speed_kmh: f64,
+    /// Mean wind speed U, m/s.
+    #[arg(long, default_value_t = 20.0)]
+    pub wind_ms: f64,
+    /// Wind attack angle α_w, degrees (90 = from the left; 270 = from the right).
+    #[arg(long, default_value_t = 90.0)]
+    pub angle_deg: f64,
+    /// Track model (default: the model file's, ballasted for the built-in model).
+    #[arg(long, value_enum)]
+    pub track: Option<TrackArg>,
+    /// Model file (JSON, as printed by `xwind model show`).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+    /// Simulated time after the wind entry, s.
+    #[arg(long, default_value_t = 3.0)]
+    pub duration_s: f64,
+    /// Time at which the car body enters the wind, s.
+    #[arg(long, default_value_t = 0.2)]
+    pub wind_entry_s: f64,
+    /// Time step, s.
+    #[arg(long, default_value_t = 1e-4)]
+    pub dt_s: f64,
+    /// Write history.csv and summary.json into this directory.
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Print the summary as one JSON object on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Keep running after a derailment (for plotting the whole event).
+    #[arg(long)]
+    pub keep_running: bool,
+    /// History sampling interval with --out, s.
+    #[arg(long, default_value_t = 1e-3)]
+    pub history_interval_s: f64,
+}
+
+/// `xwind model …`.
+#[derive(Debug, Subcommand)]
+pub enum ModelCmd {
+    /// Print the resolved model (defaults included) as JSON, to copy and edit.
+    Show(ModelShowArgs),
+}
+
+/// `xwind model show`.
+#[derive(Debug, Args)]
+pub struct ModelShowArgs {
+    /// Model file to resolve (default: the built-in model).
+    #[arg(long)]
+    pub model: Option<PathBuf>,
+}
+
+/// `xwind bench`.
+#[derive(Debug, Args)]
+pub struct BenchArgs {
+    /// Simulated time after the wind entry per run, s (default: the full 3 s scenario).
+    #[arg(long, default_value_t = 3.0)]
+    pub duration_s: f64,
+}

@@ -1,0 +1,86 @@
+//! Reading model files: JSON with profile files resolved relative to the model file, validated with
+//! errors that name the file, the key and the allowed range.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::Context;
+use xwind_solver::Model;
+
+use crate::args::ModelShowArgs;
+use crate::BadInput;
+
+/// Read a two-column profile file (mm; `#` comments and a header line allowed).
+fn read_profile_points(path: &Path) -> Result<Vec<[f64; 2]>, String> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| format!("cannot read profile file {}: {e}", path.display()))?;
+    let mut pts = Vec::new();
+    for (n, line) in text.lines().enumerate() {
+        let line = line.trim();
+        if line.is_empty() || line.starts_with('#') {
+            continue;
+        }
+        let f: Vec<&str> = line
+            .split(|c: char| c == ',' || c == ';' || c.is_whitespace())
+            .filter(|s| !s.is_empty())
+            .collect();
+        if f.len() < 2 {
+            return Err(format!(
+                "{}: line {}: expected two numbers (y_mm, z_mm)",
+                path.display(),
+                n + 1
+            ));
+        }
+        match (f[0].parse::<f64>(), f[1].parse::<f64>()) {
+            (Ok(y), Ok(z)) if y.is_finite() && z.is_finite() => pts.push([y, z]),
+            _ if pts.is_empty() => continue, // a header line
+            _ => {
+                return Err(format!(
+                    "{}: line {}: expected two finite numbers (y_mm, z_mm)",
+                    path.display(),
+                    n + 1
+                ))
+            }
+        }
+    }
+    Ok(pts)
+}
+
+/// Load a model: the built-in default, or a file (profile files resolved relative to it).
+pub fn load_model(path: Option<&Path>) -> anyhow::Result<Model> {
+    let Some(path) = path else {
+        return Ok(Model::default_model());
+    };
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| BadInput(format!("cannot read model file {}: {e}", path.display())))?;
+    let mut value: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| BadInput(format!("{}: not valid JSON: {e}", path.display())))?;
+    let base = path
+        .parent()
+        .map(Path::to_path_buf)
+        .unwrap_or_else(|| PathBuf::from("."));
+    for key in ["wheel_profile", "rail_profile"] {
+        let spec = value.get_mut("contact").and_then(|c| c.get_mut(key));
+        if let Some(spec) = spec {
+            if let Some(file) = spec
+                .get("file")
+                .and_then(|f| f.as_str())
+                .map(str::to_string)
+            {
+                let p = base.join(&file);
+                let pts = read_profile_points(&p)
+                    .map_err(|e| BadInput(format!("{}: contact.{key}: {e}", path.display())))?;
+                *spec = serde_json::json!({ "name": file, "points_mm": pts });
+            }
+        }
+    }
+    Model::from_json(&value.to_string())
+        .map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
+}
+
+/// `xwind model show`.
+pub fn show(a: ModelShowArgs) -> anyhow::Result<()> {
+    let model = load_model(a.model.as_deref())?;
+    let text = serde_json::to_string_pretty(&model.to_file()).context("serialising the model")?;
+    println!("{text}");
+    Ok(())
+}

@@ -1,0 +1,111 @@
+//! Writing results: `history.csv` (header with names and units, empty cell where a value does not
+//! exist, e.g. the contact position of a lifted wheel), `summary.json`, and the terminal table.
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::Context;
+use xwind_solver::outcome::{History, Limit, Summary};
+use xwind_solver::{RunStatus, CRITERIA};
+
+/// Write a history as CSV.
+pub fn write_history_csv(path: &Path, h: &History) -> anyhow::Result<()> {
+    let f = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
+    let mut w = std::io::BufWriter::new(f);
+    writeln!(w, "{}", h.columns.join(","))?;
+    let mut line = String::new();
+    for row in &h.rows {
+        line.clear();
+        for (i, v) in row.iter().enumerate() {
+            if i > 0 {
+                line.push(',');
+            }
+            if v.is_finite() {
+                line.push_str(&format!("{v:.6}"));
+            }
+        }
+        writeln!(w, "{line}")?;
+    }
+    w.flush()?;
+    Ok(())
+}
+
+/// Write any serialisable value as pretty JSON.
+pub fn write_json<T: serde::Serialize>(path: &Path, v: &T) -> anyhow::Result<()> {
+    let text = serde_json::to_string_pretty(v)?;
+    std::fs::write(path, text + "\n").with_context(|| format!("writing {}", path.display()))
+}
+
+fn fmt_opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or("—".into(), |x| format!("{x:.digits$}"))
+}
+
+/// A terminal table of the summary.
+pub fn print_summary(s: &Summary) {
+    let sc = &s.scenario;
+    println!(
+        "xwind simulate: V_T = {} km/h, U = {} m/s, α_w = {}°, {} track, {} s after wind entry at {} s",
+        sc.vehicle_speed_kmh, sc.wind_speed_ms, sc.attack_angle_deg, s.track, sc.duration_s, sc.wind_entry_s
+    );
+    if s.aero.estimate {
+        println!(
+            "  NOTE: aerodynamic coefficients '{}' are an ESTIMATE, not measured data.",
+            s.aero.name
+        );
+    }
+    let outcome = match &s.outcome {
+        RunStatus::Completed => "completed, no derailment".to_string(),
+        RunStatus::Derailed { mode, at_s, wheel } => {
+            format!("DERAILED ({mode:?}) at {at_s:.3} s, {wheel}")
+        }
+        RunStatus::Diverged { at_s, reason } => format!("DIVERGED at {at_s:.3} s: {reason}"),
+    };
+    println!("  outcome: {outcome}");
+    let p0 = &s.static_loads.wheel_load_n;
+    println!(
+        "  static wheel loads P0: {} kN (weight share {:.2} kN)",
+        p0.iter()
+            .map(|p| format!("{:.2}", p / 1e3))
+            .collect::<Vec<_>>()
+            .join(" "),
+        s.static_loads.weight_share_n / 1e3
+    );
+    println!(
+        "  {:<17} {:>10} {:>18} {:>5} {:>8}  where",
+        "criterion", "value", "limit", "unit", "at_s"
+    );
+    for key in CRITERIA {
+        let Some(c) = s.criteria.get(key) else {
+            continue;
+        };
+        let value = match (c.min, c.max) {
+            (Some(a), Some(b)) => format!("{a:.2}…{b:.2}"),
+            _ => fmt_opt(c.value, 3),
+        };
+        let limit = match c.limit {
+            Limit::Upper(l) => format!("{l:.3}"),
+            Limit::Band([a, b]) => format!("{a:.3}…{b:.3}"),
+            Limit::None => "—".into(),
+        };
+        println!(
+            "  {:<17} {:>10} {:>18} {:>5} {:>8}  {}{}",
+            key,
+            value,
+            limit,
+            c.unit,
+            fmt_opt(c.at_s, 3),
+            c.location.clone().unwrap_or_default(),
+            if c.exceeded { "  EXCEEDED" } else { "" }
+        );
+    }
+    println!(
+        "  peaks: car body roll {:.3}°, lateral {:.2} mm, max normal force {:.1} kN",
+        s.peaks.carbody_roll_deg,
+        s.peaks.carbody_lateral_mm,
+        s.peaks.max_normal_force_n / 1e3
+    );
+    println!(
+        "  run: {} steps, {:.2} s wall, {:.1}× real time",
+        s.run.steps, s.run.wall_s, s.run.real_time_factor
+    );
+}

@@ -1,0 +1,46 @@
+//! `xwind simulate`.
+
+use anyhow::Context;
+use xwind_solver::{simulate, Options, Scenario};
+
+use crate::args::SimulateArgs;
+use crate::model_io::load_model;
+use crate::output::{print_summary, write_history_csv, write_json};
+use crate::BadInput;
+
+/// Run one simulation and report.
+pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    let mut model = load_model(a.model.as_deref())?;
+    if let Some(t) = a.track {
+        model = model.with_track(t.into());
+    }
+    let scenario = Scenario {
+        vehicle_speed_kmh: a.speed_kmh,
+        wind_speed_ms: a.wind_ms,
+        attack_angle_deg: a.angle_deg,
+        wind_entry_s: a.wind_entry_s,
+        duration_s: a.duration_s,
+    };
+    let options = Options {
+        dt_s: a.dt_s,
+        history_interval_s: a.out.as_ref().map(|_| a.history_interval_s),
+        stop_at_derailment: !a.keep_running,
+    };
+    let outcome = simulate(&model, &scenario, &options).map_err(|e| BadInput(e.to_string()))?;
+    if let Some(dir) = &a.out {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+        if let Some(h) = &outcome.history {
+            write_history_csv(&dir.join("history.csv"), h)?;
+        }
+        write_json(&dir.join("summary.json"), &outcome.summary)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string(&outcome.summary)?);
+    } else {
+        print_summary(&outcome.summary);
+        if let Some(dir) = &a.out {
+            println!("  wrote {}/history.csv and summary.json", dir.display());
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,541 @@
+//! Wheel–rail contact geometry solved online, in space, for every wheel at every step (paper §2.3,
+//! after Chen & Zhai 2004; SPEC §3.3).
+//!
+//! Everything is computed in the frame of a **right** wheel (flange toward −y, the track centre);
+//! a left wheel is mirrored (y → −y, roll and yaw change sign) by the caller.
+//!
+//! NOTE (contact trace line): the wheel is a surface of revolution about the axle a. A point of the
+//! wheel can touch the prismatic rail only where the wheel's surface normal has no x component.
+//! With a = R_z(ψ)R_x(φ)e_y = (−sψcφ, cψcφ, sφ), e1 = (sφsψ, −sφcψ, cφ) the "down" direction normal
+//! to the axle and e2 = (cψ, sψ, 0), the point on the circle of radius r at axle coordinate s is
+//!   p = c + s·a + r·(cos θ·e1 + sin θ·e2),
+//! and the normal condition u_x = r'·a_x gives A cos θ + B sin θ = C with A = sφsψ, B = cψ,
+//! C = −r'·sψ·cφ, hence θ = asin(C/√(A²+B²)) − atan2(A, B). The vertical gap between this trace
+//! line and the (deflected) rail profile, g(y_w) = z_rail − z_wheel (z down), is minimised over
+//! the wheel's profile coordinate y_w; at a minimum the slopes match and the normal penetration is
+//! −g·cos δ (δ the contact angle). g > 0 everywhere means the wheel has lifted.
+//!
+//! NOTE (two-point contact): the wheel profile is split into a **tread zone** and a **flange zone**
+//! at the point where the profile slope reaches 45° (between the throat and the flank). Each zone
+//! contributes its *global* minimum of the gap (when it is an interior minimum of the zone, i.e. not
+//! just the zone edge leaning on the other zone's minimum). Tread and flange can therefore both carry
+//! load (two-point contact), and the penetration of each zone — hence each normal force — is a
+//! continuous function of the pose even where the location of the minimum jumps between competing
+//! local minima of a near-conformal profile pair (LMA on CHN60). Counting every local minimum as a
+//! contact would make the total force jump whenever a shallow ripple appears or vanishes.
+//!
+//! NOTE (search): every step, the gap is sampled along the wheel profile at `scan_step` (2 mm) over
+//! the part of the wheel above the rail head; each zone's lowest sample (ranked by the gap scaled
+//! to the normal direction, which stays a wide valley on a steep flank) starts a safeguarded Newton
+//! descent on the exact vertical gap; a zone whose best sample is more than 1 mm from the rail is
+//! not refined (it cannot carry load). A precomputed table of minima over (lateral shift, roll) was tried and
+//! rejected: on the near-conformal LMA/CHN60 throat the zone minimum jumps between local minima a
+//! few mm apart whose depths differ by up to ~0.1 mm, which a table start misses. A test checks
+//! the coarse search against a 0.05 mm scan over random poses with yaw and rail motion.
+
+use crate::profiles::{RailProfile, WheelProfile};
+use crate::track::RailMotion;
+
+/// Largest number of simultaneous contact points per wheel (tread zone and flange zone).
+pub const MAX_POINTS: usize = 2;
+
+/// Pose of the wheelset in the right-wheel frame, relative to the design position.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct WheelsetPose {
+    /// Lateral displacement of the centre, m.
+    pub y: f64,
+    /// Vertical displacement of the centre (down), m.
+    pub z: f64,
+    /// Roll, rad.
+    pub roll: f64,
+    /// Yaw, rad.
+    pub yaw: f64,
+}
+
+/// A candidate contact point: the gap minimum of one zone.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct GapPoint {
+    /// Wheel profile coordinate y_w (from the rolling circle, negative toward the flange), m.
+    pub wheel_y: f64,
+    /// Vertical gap (negative: penetration), m.
+    pub gap: f64,
+    /// Point on the wheel in the track frame, relative to the wheelset centre, m.
+    pub r: [f64; 3],
+    /// Same point, absolute track coordinates (x, y, z), m.
+    pub p: [f64; 3],
+    /// Rail lateral coordinate in the rail's own (undeflected) profile frame, m.
+    pub rail_y: f64,
+    /// Unit normal of the rail surface pointing into the wheel, track frame.
+    pub normal: [f64; 3],
+    /// Rolling radius at the point, m.
+    pub radius: f64,
+    /// Wheel profile slope dr/dy_w.
+    pub wheel_slope: f64,
+    /// Wheel profile curvature (convex positive), 1/m.
+    pub wheel_curvature: f64,
+    /// Rail profile curvature (convex positive), 1/m.
+    pub rail_curvature: f64,
+    /// cos of the contact angle in the rail's frame.
+    pub cos_delta: f64,
+    /// Zone: 0 tread, 1 flange.
+    pub zone: usize,
+}
+
+/// Geometry of one wheel on one rail, in the right-wheel frame.
+#[derive(Debug, Clone)]
+pub struct ContactGeometry {
+    /// Wheel profile.
+    pub wheel: WheelProfile,
+    /// Rail profile (right rail, track frame).
+    pub rail: RailProfile,
+    /// Nominal rolling radius r0, m.
+    pub r0: f64,
+    /// Lateral position of the rolling circle from the wheelset centre, m.
+    pub s0: f64,
+    /// Design height offset: the wheelset centre sits at z = −r0 + z_design so that the centred,
+    /// unloaded wheel just touches the rail (smallest gap 0), m.
+    pub z_design: f64,
+    /// Lateral position of the rail crown (highest point of the undeflected rail), m.
+    pub crown_y: f64,
+    /// Wheel coordinate splitting the flange zone (below) from the tread zone (above), m.
+    pub zone_split: f64,
+    /// Step of the scan along the wheel profile that brackets each zone's minimum, m.
+    pub scan_step: f64,
+    /// Wheel samples (y_w, z, dz) at multiples of `scan_step`.
+    wheel_samples: Vec<[f64; 3]>,
+    wheel_samples_y0: f64,
+    /// Rail depth and cos of the surface angle on a fine uniform grid for the scan:
+    /// (y0, 1/dy, [z, cos δ]).
+    rail_fast: (f64, f64, Vec<[f64; 2]>),
+}
+
+/// Scan step along the wheel profile, m.
+const SCAN_STEP: f64 = 2.0e-3;
+
+/// A zone whose lowest sample is further than this from the rail is not refined (no force), m.
+const SETTLE_GAP: f64 = 1.0e-3;
+
+/// Per-evaluation constants of a pose.
+#[derive(Debug, Clone, Copy)]
+struct PoseCtx {
+    sphi: f64,
+    cphi: f64,
+    spsi: f64,
+    cpsi: f64,
+    r_ab: f64,
+    /// sψ·cφ/√(A²+B²): θ ≈ −r'·k − γ.
+    k_theta: f64,
+    gamma: f64,
+    y: f64,
+    zc: f64,
+    rail: RailMotion,
+    tc: (f64, f64),
+}
+
+/// Evaluated trace-line point.
+#[derive(Debug, Clone, Copy)]
+struct Trace {
+    p: [f64; 3],
+    r: f64,
+    slope: f64,
+    ddz: f64,
+}
+
+impl ContactGeometry {
+    /// Set up the geometry of a wheel profile on a rail profile. `s0` is the lateral distance of the
+    /// rolling circle from the wheelset centre.
+    pub fn new(wheel: WheelProfile, rail: RailProfile, r0: f64, s0: f64) -> ContactGeometry {
+        // Crown: the highest point (smallest z) of the rail table.
+        let (mut crown_y, mut zmin) = (rail.centreline_y_m, f64::INFINITY);
+        let (a, b) = (rail.table.y_min(), rail.table.y_max());
+        let n = ((b - a) / 1e-5) as usize;
+        for i in 0..=n {
+            let y = a + (b - a) * i as f64 / n as f64;
+            let z = rail.table.eval(y).z;
+            if z < zmin {
+                zmin = z;
+                crown_y = y;
+            }
+        }
+        // Zone split: from the rolling circle toward the flange, the first point with slope 45°.
+        let mut zone_split = wheel.flange_tip_y_m;
+        let mut y = 0.0;
+        while y > wheel.flange_tip_y_m {
+            if -wheel.table.eval(y).dz >= 1.0 {
+                zone_split = y;
+                break;
+            }
+            y -= 1e-5;
+        }
+        let mut g = ContactGeometry {
+            wheel,
+            rail,
+            r0,
+            s0,
+            z_design: 0.0,
+            crown_y,
+            zone_split,
+            scan_step: SCAN_STEP,
+            wheel_samples: Vec::new(),
+            wheel_samples_y0: 0.0,
+            rail_fast: (0.0, 1.0, Vec::new()),
+        };
+        let h = g.scan_step;
+        let k0 = (g.wheel.table.y_min() / h).ceil() as i64;
+        let k1 = (g.wheel.table.y_max() / h).floor() as i64;
+        g.wheel_samples_y0 = k0 as f64 * h;
+        g.wheel_samples = (k0..=k1)
+            .map(|k| {
+                let y = k as f64 * h;
+                let p = g.wheel.table.eval(y);
+                [y, p.z, p.dz]
+            })
+            .collect();
+        let (ra, rb) = (g.rail.table.y_min(), g.rail.table.y_max());
+        let dr = 2.5e-5;
+        let n = ((rb - ra) / dr).ceil() as usize + 1;
+        g.rail_fast = (
+            ra,
+            1.0 / dr,
+            (0..n)
+                .map(|i| {
+                    let p = g.rail.table.eval(ra + dr * i as f64);
+                    [p.z, 1.0 / (1.0 + p.dz * p.dz).sqrt()]
+                })
+                .collect(),
+        );
+        let c = g.ctx(&WheelsetPose::default(), &RailMotion::default());
+        let centred = g.scan(&c, 0.25e-3);
+        g.z_design = centred
+            .iter()
+            .flatten()
+            .map(|p| p.gap)
+            .fold(f64::INFINITY, f64::min);
+        g
+    }
+
+    fn ctx(&self, pose: &WheelsetPose, rail: &RailMotion) -> PoseCtx {
+        let (sphi, cphi) = pose.roll.sin_cos();
+        let (spsi, cpsi) = pose.yaw.sin_cos();
+        let a = sphi * spsi;
+        let b = cpsi;
+        PoseCtx {
+            sphi,
+            cphi,
+            spsi,
+            cpsi,
+            r_ab: (a * a + b * b).sqrt(),
+            k_theta: spsi * cphi / (a * a + b * b).sqrt(),
+            gamma: a.atan2(b),
+            y: pose.y,
+            zc: -self.r0 + self.z_design + pose.z,
+            rail: *rail,
+            tc: self.rail.torsion_centre_m,
+        }
+    }
+
+    #[inline]
+    fn trace(&self, c: &PoseCtx, yw: f64) -> Trace {
+        let wp = self.wheel.table.eval(yw);
+        let r = self.r0 + wp.z;
+        let s = self.s0 + yw;
+        let x = (-wp.dz * c.spsi * c.cphi / c.r_ab).clamp(-1.0, 1.0);
+        // asin(x) by its series: |x| ≤ |r'·ψ| stays small (≤ 0.1 even on a 70° flank at 2° yaw).
+        let asin = if x.abs() < 0.1 {
+            let x2 = x * x;
+            x * (1.0 + x2 * (1.0 / 6.0 + x2 * (3.0 / 40.0 + x2 * 5.0 / 112.0)))
+        } else {
+            x.asin()
+        };
+        let th = asin - c.gamma;
+        // sin/cos by series for the small angle (|θ| < 0.1: error < 2e-11).
+        let (sth, cth) = if th.abs() < 0.1 {
+            let t2 = th * th;
+            (
+                th * (1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0))),
+                1.0 - t2 / 2.0 * (1.0 - t2 / 12.0 * (1.0 - t2 / 30.0)),
+            )
+        } else {
+            th.sin_cos()
+        };
+        let px = -s * c.spsi * c.cphi + r * (cth * c.sphi * c.spsi + sth * c.cpsi);
+        let py = c.y + s * c.cpsi * c.cphi + r * (-cth * c.sphi * c.cpsi + sth * c.spsi);
+        let pz = c.zc + s * c.sphi + r * cth * c.cphi;
+        Trace {
+            p: [px, py, pz],
+            r,
+            slope: wp.dz,
+            ddz: wp.ddz,
+        }
+    }
+
+    /// Gap at wheel coordinate `yw`: (gap, trace, rail-frame y).
+    #[inline]
+    fn gap_at(&self, c: &PoseCtx, yw: f64) -> (f64, Trace, f64) {
+        let t = self.trace(c, yw);
+        let m = &c.rail;
+        // NOTE: rail point (y_p, z_p) moves to (y_p + v − θ(z_p − z_tc), z_p + w + θ(y_p − y_tc));
+        // inverted to first order to find the wheel point in the rail's own frame.
+        let yl = t.p[1] - m.y + m.roll * (t.p[2] - m.z - c.tc.1);
+        let zl = t.p[2] - m.z - m.roll * (t.p[1] - m.y - c.tc.0);
+        let zr = self.rail.table.eval(yl).z;
+        (zr - zl, t, yl)
+    }
+
+    /// Wheel coordinates over which the wheel can be above the rail head for this pose.
+    fn scan_range(&self, c: &PoseCtx) -> Option<(f64, f64)> {
+        let shift = c.y - c.rail.y + self.s0 - self.r0 * (c.sphi - c.rail.roll);
+        let margin = 6.0e-3;
+        let lo = (self.rail.table.y_min() - shift - margin).max(self.wheel.table.y_min());
+        let hi = (self.rail.table.y_max() - shift + margin).min(self.wheel.table.y_max());
+        (hi > lo).then_some((lo, hi))
+    }
+
+    /// Zone bounds [lo, hi] within the scan range.
+    fn zone_bounds(&self, zone: usize, lo: f64, hi: f64) -> (f64, f64) {
+        if zone == 0 {
+            (lo.max(self.zone_split), hi)
+        } else {
+            (lo, hi.min(self.zone_split))
+        }
+    }
+
+    /// Gap from precomputed wheel values (z, dz) and the linear rail table: the cheap path of the
+    /// scan. Same kinematics as [`Self::gap_at`]. Returns the vertical gap scaled to the normal
+    /// direction with the rail slope (g·cos δ) and the vertical gap g: on a steep flank the vertical
+    /// gap is a very narrow valley, its normal counterpart is not, so coarse samples rank and
+    /// threshold it reliably.
+    #[inline]
+    fn scan_gap(&self, c: &PoseCtx, yw: f64, z: f64, dz: f64) -> (f64, f64) {
+        let r = self.r0 + z;
+        let s = self.s0 + yw;
+        let th = -dz * c.k_theta - c.gamma;
+        let t2 = th * th;
+        let (sth, cth) = (th * (1.0 - t2 / 6.0), 1.0 - t2 / 2.0);
+        let py = c.y + s * c.cpsi * c.cphi + r * (-cth * c.sphi * c.cpsi + sth * c.spsi);
+        let pz = c.zc + s * c.sphi + r * cth * c.cphi;
+        let m = &c.rail;
+        let yl = py - m.y + m.roll * (pz - m.z - c.tc.1);
+        let zl = pz - m.z - m.roll * (py - m.y - c.tc.0);
+        let f = ((yl - self.rail_fast.0) * self.rail_fast.1)
+            .clamp(0.0, (self.rail_fast.2.len() - 2) as f64);
+        let i = f as usize;
+        let w = f - i as f64;
+        let ([z0, cos_delta], [z1, _]) = (self.rail_fast.2[i], self.rail_fast.2[i + 1]);
+        let g = z0 * (1.0 - w) + z1 * w - zl;
+        (g * cos_delta, g)
+    }
+
+    /// Scan each zone and settle its lowest sample: each zone's interior global minimum. With
+    /// `step` equal to `scan_step` the precomputed samples are used; any other step (a fine
+    /// reference) samples the exact gap.
+    fn scan(&self, c: &PoseCtx, step: f64) -> [Option<GapPoint>; MAX_POINTS] {
+        let mut out = [None; MAX_POINTS];
+        let Some((lo, hi)) = self.scan_range(c) else {
+            return out;
+        };
+        let fast = step == self.scan_step && !self.wheel_samples.is_empty();
+        for (zone, o) in out.iter_mut().enumerate() {
+            let (zlo, zhi) = self.zone_bounds(zone, lo, hi);
+            if zhi <= zlo {
+                continue;
+            }
+            let (mut best, mut gbest) = (zlo, f64::INFINITY);
+            let (mut best_v, mut gbest_v) = (zlo, f64::INFINITY);
+            if fast {
+                let k0 = ((zlo - self.wheel_samples_y0) / step).ceil().max(0.0) as usize;
+                let k1 = (((zhi - self.wheel_samples_y0) / step).floor() as usize)
+                    .min(self.wheel_samples.len() - 1);
+                for k in k0..=k1.max(k0) {
+                    let [yw, z, dz] = self.wheel_samples[k.min(self.wheel_samples.len() - 1)];
+                    let (g, gv) = self.scan_gap(c, yw, z, dz);
+                    if g < gbest {
+                        gbest = g;
+                        best = yw;
+                    }
+                    if gv < gbest_v {
+                        gbest_v = gv;
+                        best_v = yw;
+                    }
+                }
+            } else {
+                let n = ((zhi - zlo) / step).ceil().max(1.0) as usize;
+                let h = (zhi - zlo) / n as f64;
+                for i in 0..=n {
+                    let x = zlo + h * i as f64;
+                    let g = self.gap_at(c, x).0;
+                    if g < gbest {
+                        gbest = g;
+                        best = x;
+                    }
+                }
+            }
+            *o = if gbest > SETTLE_GAP && gbest_v > SETTLE_GAP && fast {
+                // Far from the rail: no force can act; the vertically closest sample is precise
+                // enough for diagnostics.
+                let x = best_v.clamp(zlo, zhi);
+                let (g, t, yl) = self.gap_at(c, x);
+                Some(self.point(c, zone, x, g, t, yl))
+            } else {
+                // Settle from the sample nearest in the normal direction (a steep flank's narrow
+                // valley) and, if it is another sample, from the vertically nearest one; keep the
+                // deeper minimum.
+                let a = self.settle(c, zone, best, zlo, zhi, lo, hi);
+                if fast && (best_v - best).abs() > 0.5 * step {
+                    let b = self.settle(c, zone, best_v, zlo, zhi, lo, hi);
+                    match (a, b) {
+                        (Some(p), Some(q)) => Some(if q.gap < p.gap { q } else { p }),
+                        (p, q) => p.or(q),
+                    }
+                } else {
+                    a
+                }
+            };
+        }
+        out
+    }
+
+    /// Safeguarded Newton descent to a zone minimum from `x0` within [zlo, zhi] (a step that does
+    /// not lower the gap is halved); None when the minimum is the zone's edge toward the other
+    /// zone (not a contact of this zone).
+    #[allow(clippy::too_many_arguments)]
+    fn settle(
+        &self,
+        c: &PoseCtx,
+        zone: usize,
+        x0: f64,
+        zlo: f64,
+        zhi: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Option<GapPoint> {
+        let h = 1.0e-5;
+        let mut x = x0.clamp(zlo, zhi);
+        let mut g0 = self.gap_at(c, x).0;
+        for _ in 0..12 {
+            let gm = self.gap_at(c, (x - h).max(lo)).0;
+            let gp = self.gap_at(c, (x + h).min(hi)).0;
+            let d1 = (gp - gm) / (2.0 * h);
+            let d2 = (gp - 2.0 * g0 + gm) / (h * h);
+            let mut dx = if d2 > 0.0 {
+                (-d1 / d2).clamp(-1e-3, 1e-3)
+            } else {
+                -0.5e-3 * d1.signum()
+            };
+            let mut moved = false;
+            for _ in 0..6 {
+                let xn = (x + dx).clamp(zlo, zhi);
+                let gn = self.gap_at(c, xn).0;
+                if gn <= g0 {
+                    moved = (xn - x).abs() > 1e-9;
+                    x = xn;
+                    g0 = gn;
+                    break;
+                }
+                dx *= 0.5;
+            }
+            if !moved || dx.abs() < 1e-8 {
+                break;
+            }
+        }
+        let edge = self.zone_split;
+        let at_inner_edge = (x - edge).abs() < 1e-9 && edge > lo && edge < hi;
+        if at_inner_edge {
+            return None;
+        }
+        let (g, t, yl) = self.gap_at(c, x);
+        Some(self.point(c, zone, x, g, t, yl))
+    }
+
+    fn point(&self, c: &PoseCtx, zone: usize, yw: f64, gap: f64, t: Trace, yl: f64) -> GapPoint {
+        let rp = self.rail.table.eval(yl);
+        let norm = (1.0 + rp.dz * rp.dz).sqrt();
+        // Rail normal into the wheel in the rail frame: (0, z', −1)/√(1+z'²); rotated by the rail roll.
+        let (ny, nz) = (rp.dz / norm, -1.0 / norm);
+        let th = c.rail.roll;
+        let normal = [0.0, ny - th * nz, nz + th * ny];
+        let wn = (1.0 + t.slope * t.slope).sqrt();
+        GapPoint {
+            wheel_y: yw,
+            gap,
+            r: [t.p[0], t.p[1] - c.y, t.p[2] - c.zc],
+            p: t.p,
+            rail_y: yl,
+            normal,
+            radius: t.r,
+            wheel_slope: t.slope,
+            // NOTE: wheel material lies above its profile (z down): r'' < 0 is convex.
+            wheel_curvature: -t.ddz / (wn * wn * wn),
+            rail_curvature: rp.ddz / (norm * norm * norm),
+            cos_delta: 1.0 / norm,
+            zone,
+        }
+    }
+
+    /// Smallest vertical gap over the wheel (negative: penetration), m; infinite when the wheel is
+    /// off the rail head.
+    pub fn min_gap(&self, pose: &WheelsetPose, rail: &RailMotion) -> f64 {
+        let mut pts = [GapPoint::default(); MAX_POINTS];
+        let n = self.minima(pose, rail, &mut pts);
+        pts[..n].iter().map(|p| p.gap).fold(f64::INFINITY, f64::min)
+    }
+
+    /// The contact candidates (zone minima), deepest first; returns their number (0: the wheel is
+    /// off the rail head).
+    pub fn minima(
+        &self,
+        pose: &WheelsetPose,
+        rail: &RailMotion,
+        out: &mut [GapPoint; MAX_POINTS],
+    ) -> usize {
+        let c = self.ctx(pose, rail);
+        let mut n = 0;
+        for p in self.scan(&c, self.scan_step).into_iter().flatten() {
+            out[n] = p;
+            n += 1;
+        }
+        if n == 2 && out[1].gap < out[0].gap {
+            out.swap(0, 1);
+        }
+        n
+    }
+
+    /// [`Self::minima`] with another scan step (fine reference for tests).
+    pub fn minima_by_scan(
+        &self,
+        pose: &WheelsetPose,
+        rail: &RailMotion,
+        step: f64,
+        out: &mut [GapPoint; MAX_POINTS],
+    ) -> usize {
+        let c = self.ctx(pose, rail);
+        let mut n = 0;
+        for p in self.scan(&c, step).into_iter().flatten() {
+            out[n] = p;
+            n += 1;
+        }
+        if n == 2 && out[1].gap < out[0].gap {
+            out.swap(0, 1);
+        }
+        n
+    }
+
+    /// Height of the wheel's nominal rolling circle (its lowest point) above the rail crown, m.
+    pub fn rolling_circle_height(&self, pose: &WheelsetPose, rail: &RailMotion) -> f64 {
+        let c = self.ctx(pose, rail);
+        self.height_above_crown(&c, 0.0)
+    }
+
+    /// Height of the flange tip above the rail crown, m (negative: below the crown).
+    pub fn flange_tip_height(&self, pose: &WheelsetPose, rail: &RailMotion) -> f64 {
+        let c = self.ctx(pose, rail);
+        self.height_above_crown(&c, self.wheel.flange_tip_y_m)
+    }
+
+    fn height_above_crown(&self, c: &PoseCtx, yw: f64) -> f64 {
+        let t = self.trace(c, yw);
+        let m = &c.rail;
+        let crown_z = m.z + m.roll * (self.crown_y - c.tc.0);
+        crown_z - t.p[2]
+    }
+}

@@ -1,0 +1,170 @@
+//! L/V ratio criteria: (1) Nadal single-wheel, (2) Weinstock axle sum, (5) bogie-side sum.
+
+use super::extreme::Extreme;
+use super::{Place, Sample};
+use crate::outcome::CriterionResult;
+
+/// (1) Nadal: max over wheels of Q/P, Q toward the field side, while P ≥ threshold·P0.
+#[derive(Debug, Clone)]
+pub struct Nadal {
+    ext: Extreme,
+    p_min: [[f64; 2]; 4],
+}
+
+fn thresholds(thr: f64, p0: [[f64; 2]; 4]) -> [[f64; 2]; 4] {
+    p0.map(|a| a.map(|p| thr * p))
+}
+
+impl Nadal {
+    /// Limit, load threshold fraction, static loads.
+    pub fn new(limit: f64, thr: f64, p0: [[f64; 2]; 4]) -> Self {
+        Nadal {
+            ext: Extreme::new(limit),
+            p_min: thresholds(thr, p0),
+        }
+    }
+
+    /// Observe.
+    pub fn observe(&mut self, s: &Sample) {
+        for w in 0..4 {
+            for side in 0..2 {
+                let x = &s.wheels[w][side];
+                if x.p >= self.p_min[w][side] && x.p > 0.0 {
+                    self.ext
+                        .observe(x.q_field / x.p, s.t, Place::Wheel(w, side));
+                }
+            }
+        }
+    }
+
+    /// Result.
+    pub fn result(&self) -> CriterionResult {
+        self.ext.result("-", None)
+    }
+}
+
+/// (2) Weinstock: max over axles of |Q_L|/P_L + |Q_R|/P_R, both wheels above the threshold.
+#[derive(Debug, Clone)]
+pub struct AxleSum {
+    ext: Extreme,
+    p_min: [[f64; 2]; 4],
+}
+
+impl AxleSum {
+    /// Limit, load threshold fraction, static loads.
+    pub fn new(limit: f64, thr: f64, p0: [[f64; 2]; 4]) -> Self {
+        AxleSum {
+            ext: Extreme::new(limit),
+            p_min: thresholds(thr, p0),
+        }
+    }
+
+    /// Observe.
+    pub fn observe(&mut self, s: &Sample) {
+        for w in 0..4 {
+            let [l, r] = s.wheels[w];
+            if l.p >= self.p_min[w][0] && r.p >= self.p_min[w][1] && l.p > 0.0 && r.p > 0.0 {
+                self.ext
+                    .observe(l.q.abs() / l.p + r.q.abs() / r.p, s.t, Place::Axle(w));
+            }
+        }
+    }
+
+    /// Result.
+    pub fn result(&self) -> CriterionResult {
+        self.ext.result("-", None)
+    }
+}
+
+/// (5) Bogie-side sum: max over bogie sides of ΣQ/ΣP (Q toward the field side), both wheels of the
+/// side above the threshold.
+#[derive(Debug, Clone)]
+pub struct BogieSide {
+    ext: Extreme,
+    p_min: [[f64; 2]; 4],
+}
+
+impl BogieSide {
+    /// Limit, load threshold fraction, static loads.
+    pub fn new(limit: f64, thr: f64, p0: [[f64; 2]; 4]) -> Self {
+        BogieSide {
+            ext: Extreme::new(limit),
+            p_min: thresholds(thr, p0),
+        }
+    }
+
+    /// Observe.
+    pub fn observe(&mut self, s: &Sample) {
+        for b in 0..2 {
+            for side in 0..2 {
+                let (w1, w2) = (2 * b, 2 * b + 1);
+                let (a, c) = (s.wheels[w1][side], s.wheels[w2][side]);
+                if a.p >= self.p_min[w1][side] && c.p >= self.p_min[w2][side] && a.p + c.p > 0.0 {
+                    let v = (a.q_field + c.q_field) / (a.p + c.p);
+                    self.ext.observe(v, s.t, Place::BogieSide(b, side));
+                }
+            }
+        }
+    }
+
+    /// Result.
+    pub fn result(&self) -> CriterionResult {
+        self.ext.result("-", None)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::test_support::uniform;
+    use super::*;
+
+    const P0: [[f64; 2]; 4] = [[65e3; 2]; 4];
+
+    #[test]
+    fn nadal_takes_the_field_side_ratio_and_skips_unloaded_wheels() {
+        let mut m = Nadal::new(0.8, 0.05, P0);
+        let mut w = uniform(60e3);
+        w[1][1].q_field = 30e3; // 0.5
+        w[0][0].p = 1e3; // below 5 % of P0: not judged even with a large Q
+        w[0][0].q_field = 5e3;
+        m.observe(&Sample { t: 0.3, wheels: &w });
+        let r = m.result();
+        assert!((r.value.unwrap() - 0.5).abs() < 1e-12);
+        assert_eq!(r.location.as_deref(), Some("w2 R"));
+        assert!(!r.exceeded);
+        assert!((r.margin.unwrap() - (0.5 / 0.8 - 1.0)).abs() < 1e-12);
+    }
+
+    #[test]
+    fn axle_sum_adds_both_wheels() {
+        let mut m = AxleSum::new(1.5, 0.05, P0);
+        let mut w = uniform(50e3);
+        w[2][0].q = -20e3;
+        w[2][1].q = 40e3;
+        m.observe(&Sample { t: 1.0, wheels: &w });
+        let r = m.result();
+        assert!((r.value.unwrap() - 1.2).abs() < 1e-12);
+        assert_eq!(r.location.as_deref(), Some("axle 3"));
+    }
+
+    #[test]
+    fn bogie_side_sums_forces_of_one_side() {
+        // Bogie 2 right side: (20 + 10) kN / (40 + 60) kN = 0.3.
+        let mut m = BogieSide::new(0.6, 0.05, P0);
+        let mut w = uniform(50e3);
+        w[2][1] = super::super::WheelSample {
+            p: 40e3,
+            q_field: 20e3,
+            ..w[2][1]
+        };
+        w[3][1] = super::super::WheelSample {
+            p: 60e3,
+            q_field: 10e3,
+            ..w[3][1]
+        };
+        m.observe(&Sample { t: 1.0, wheels: &w });
+        let r = m.result();
+        assert!((r.value.unwrap() - 0.3).abs() < 1e-12);
+        assert_eq!(r.location.as_deref(), Some("bogie 2 R side"));
+    }
+}

@@ -1,0 +1,455 @@
+//! One crosswind run: build the coupled system, find the static equilibrium, integrate with Zhai's
+//! method, stream the criteria and the derailment detector, and summarise (SPEC §3.5, §3.6, §7).
+
+use std::collections::BTreeMap;
+use std::time::Instant;
+
+use crate::aero::{relative_wind, Aero};
+use crate::contact::geometry::ContactGeometry;
+use crate::contact::wheel_rail::WheelRail;
+use crate::criteria::{MonitorSetup, Monitors, WheelSample};
+use crate::derailment::DerailmentDetector;
+use crate::equilibrium::static_equilibrium;
+use crate::error::InputError;
+use crate::integrator::{Dynamics, Zhai};
+use crate::model::{Model, TrackKind};
+use crate::outcome::{
+    AeroNote, CriterionResult, DerailmentReport, History, Limit, Outcome, Peaks, RunStats,
+    RunStatus, StaticReport, Summary,
+};
+use crate::profiles;
+use crate::scenario::{Options, Scenario};
+use crate::system::{CoupledSystem, Track};
+use crate::track::ring::BallastedTrack;
+use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_BODIES, N_DOF};
+
+/// The paper's LMA limits for wheel rise and contact position (Jin et al. 2013, via §3).
+const LMA_WHEEL_RISE: f64 = 28.272e-3;
+const LMA_CONTACT_BAND: [f64; 2] = [-38.875e-3, 57.0e-3];
+
+/// Build the coupled system for a model and scenario (no equilibrium yet).
+pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem, InputError> {
+    let c = &model.contact;
+    let t = &model.track;
+    let wheel = profiles::wheel_profile(&c.wheel_profile)?;
+    let rail = profiles::rail_profile(
+        &c.rail_profile,
+        t.gauge_m,
+        t.gauge_depth_m,
+        t.rail_cant,
+        t.rail.torsion_centre_depth_m,
+    )?;
+    let vehicle = Vehicle::new(&model.vehicle);
+    let rail_half = rail.centreline_y_m;
+    let geometry =
+        ContactGeometry::new(wheel, rail, vehicle.r0, vehicle.rolling_circle_half_spacing);
+    let contact = WheelRail::new(c, geometry);
+    let speed = scenario.speed_ms();
+    let track = match t.kind {
+        TrackKind::Rigid => Track::Rigid,
+        TrackKind::Ballasted => Track::Ballasted(Box::new(BallastedTrack::new(
+            t,
+            rail_half,
+            speed,
+            vehicle.wheelset_x,
+        )?)),
+    };
+    let aero = Aero::new(
+        &model.aero,
+        model.vehicle.carbody.cog_height_m,
+        model.vehicle.layout.car_length_m,
+    );
+    let wind = relative_wind(
+        speed,
+        scenario.wind_speed_ms,
+        scenario.attack_angle_deg.to_radians(),
+    );
+    let steady = aero.steady_loads(wind);
+    Ok(CoupledSystem::new(
+        vehicle,
+        track,
+        contact,
+        aero,
+        steady,
+        scenario.wind_entry_s,
+        speed,
+    ))
+}
+
+/// Largest stable time step of Zhai's method for this system, s (undamped ω·Δt < 2 with a 20 %
+/// margin; series dampers Δt < τ).
+pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> f64 {
+    let p0 = sys.vehicle.weight_share();
+    let g = crate::contact::hertz::hertz_constant(
+        model.contact.hertz.coefficient,
+        model.contact.hertz.exponent,
+        sys.vehicle.r0,
+    );
+    // Contact stiffness at three times the static load (transient peaks), dP/dδ = 1.5·P^(1/3)/G.
+    let k = 1.5 * (3.0 * p0).powf(1.0 / 3.0) / g;
+    let ws = &sys.vehicle.bodies[3];
+    let s0 = sys.vehicle.rolling_circle_half_spacing;
+    let mut m = ws.mass.min(ws.inertia[0] / (s0 * s0));
+    let mut w_track: f64 = 0.0;
+    if let Track::Ballasted(tr) = &sys.track {
+        let mr = tr.point_modal_mass_kg();
+        m = 1.0 / (1.0 / m + 1.0 / mr);
+        w_track = tr.max_angular_frequency();
+    }
+    let w_contact = (k / m).sqrt();
+    let w = w_contact.max(w_track);
+    (1.6 / w).min(0.8 * sys.vehicle.min_damper_time_constant())
+}
+
+/// Windward side for the wind direction: 0 left for α in (0°, 180°), 1 right for (180°, 360°).
+fn windward(scenario: &Scenario) -> Option<usize> {
+    let s = scenario.attack_angle_deg.to_radians().sin();
+    if scenario.wind_speed_ms == 0.0 || s.abs() < 1e-9 {
+        None
+    } else if s > 0.0 {
+        Some(0)
+    } else {
+        Some(1)
+    }
+}
+
+/// History column names with units.
+fn history_columns() -> Vec<String> {
+    let mut c = vec!["time_s".to_string()];
+    let names = ["carbody", "bogie1", "bogie2", "ws1", "ws2", "ws3", "ws4"];
+    for n in names {
+        for d in ["y_mm", "z_mm", "roll_deg", "pitch_deg", "yaw_deg"] {
+            c.push(format!("{n}_{d}"));
+        }
+    }
+    for w in 0..4 {
+        for s in ["L", "R"] {
+            for q in ["P_kN", "Q_kN", "N_kN", "unloading", "ycon_mm", "rise_mm"] {
+                c.push(format!("w{}{s}_{q}", w + 1));
+            }
+        }
+    }
+    for q in ["ramp", "Fy_kN", "Fz_kN", "Mx_kNm", "My_kNm", "Mz_kNm"] {
+        c.push(format!("aero_{q}"));
+    }
+    c
+}
+
+/// Run one crosswind simulation (SPEC §3.5): static equilibrium, then Zhai's method until the end
+/// time, derailment (unless told to continue) or divergence.
+pub fn simulate(
+    model: &Model,
+    scenario: &Scenario,
+    options: &Options,
+) -> Result<Outcome, InputError> {
+    let clock = Instant::now();
+    scenario.validate()?;
+    options.validate()?;
+    let mut sys = build_system(model, scenario)?;
+    let limit = stability_limit(&sys, model);
+    if options.dt_s > limit {
+        return Err(InputError::new(
+            "dt_s",
+            format!(
+                "{} s is beyond the explicit stability limit of this model ({limit:.3e} s: Zhai's method needs ω·Δt < 2 for the stiffest mode); use a time step ≤ {limit:.2e} s",
+                options.dt_s
+            ),
+        ));
+    }
+    let eq = static_equilibrium(&mut sys, 0.0)
+        .map_err(|e| InputError::new("model", format!("no static equilibrium: {e}")))?;
+    let p0_flat = eq.wheel_loads;
+    let p0 = [
+        [p0_flat[0], p0_flat[1]],
+        [p0_flat[2], p0_flat[3]],
+        [p0_flat[4], p0_flat[5]],
+        [p0_flat[6], p0_flat[7]],
+    ];
+    if p0_flat.iter().any(|p| p.is_nan() || *p <= 0.0) {
+        return Err(InputError::new(
+            "model",
+            "the static equilibrium has a wheel without load (check the profiles, gauge and back-to-back)",
+        ));
+    }
+    let static_rise: [[f64; 2]; 4] = sys.contacts.map(|w| w.map(|c| c.rolling_circle_height));
+    // Free rolling: spin perturbation so that each wheelset rolls at its static contact radius.
+    let speed = sys.speed;
+    let mut v0 = vec![0.0; sys.n_q()];
+    for w in 0..4 {
+        let r = 0.5
+            * (sys.contacts[w][0].points[0].geometry.radius
+                + sys.contacts[w][1].points[0].geometry.radius);
+        if r > 0.0 {
+            v0[ix(wheelset_body(w), dof::PITCH)] = speed / sys.vehicle.r0 - speed / r;
+        }
+    }
+
+    let wheel_geom = &sys.contact.geometry.wheel;
+    let lma = model.contact.wheel_profile.name() == "LMA";
+    let (rise_limit, band, note) = match (model.criteria.wheel_rise_mm, model.criteria.contact_position_mm) {
+        (Some(r), Some(b)) => (r * 1e-3, [b[0] * 1e-3, b[1] * 1e-3], None),
+        (r, b) if lma => (
+            r.map_or(LMA_WHEEL_RISE, |v| v * 1e-3),
+            b.map_or(LMA_CONTACT_BAND, |v| [v[0] * 1e-3, v[1] * 1e-3]),
+            Some("LMA limits of the paper (§3, after Jin et al. 2013)".to_string()),
+        ),
+        (r, b) => (
+            r.map_or(wheel_geom.flange_height_m, |v| v * 1e-3),
+            b.map_or([wheel_geom.steepest_flank_y_m, wheel_geom.tread_end_y_m], |v| [v[0] * 1e-3, v[1] * 1e-3]),
+            Some(format!(
+                "limits derived from the {} profile: flange height {:.3} mm; steepest flank at {:.3} mm ({:.1}°), end of tread {:.3} mm",
+                wheel_geom.table.name(),
+                wheel_geom.flange_height_m * 1e3,
+                wheel_geom.steepest_flank_y_m * 1e3,
+                wheel_geom.steepest_flank_angle_rad.to_degrees(),
+                wheel_geom.tread_end_y_m * 1e3
+            )),
+        ),
+    };
+    let wind_side = windward(scenario);
+    let mut monitors = Monitors::new(
+        &model.criteria,
+        &MonitorSetup {
+            p0,
+            speed,
+            dt: options.dt_s,
+            windward: wind_side,
+            wheel_rise_limit: rise_limit,
+            contact_band: band,
+            geometry_note: note,
+        },
+    );
+    let s0 = sys.vehicle.rolling_circle_half_spacing;
+    let h_c = model.vehicle.carbody.cog_height_m;
+    let tipping = model
+        .derailment
+        .tipping_roll_deg
+        .map_or((s0 / h_c).atan(), f64::to_radians);
+    let mut detector = DerailmentDetector::new(
+        model.derailment.overturn_lift_mm * 1e-3,
+        tipping,
+        model.derailment.flange_climb_margin_mm * 1e-3,
+        wind_side,
+        wheel_geom.flange_tip_y_m,
+    );
+
+    let zhai = Zhai::new(options.dt_s);
+    let mut st = zhai.start(&mut sys, 0.0, eq.q.clone(), v0, eq.y.clone());
+    let t_end = scenario.end_s();
+    let n_steps = (t_end / options.dt_s).round() as u64;
+    let mut history = options.history_interval_s.map(|_| History {
+        columns: history_columns(),
+        rows: Vec::new(),
+    });
+    let rec_every = options
+        .history_interval_s
+        .map(|h| ((h / options.dt_s).round() as u64).max(1));
+    let mut peaks = Peaks {
+        carbody_roll_deg: 0.0,
+        carbody_lateral_mm: 0.0,
+        max_normal_force_n: 0.0,
+    };
+    let (mut peak_roll, mut peak_lat) = (0.0f64, 0.0f64);
+    let mut status = RunStatus::Completed;
+    let mut samples = [[WheelSample::default(); 2]; 4];
+    let mut rise = [[0.0; 2]; 4];
+    let mut step: u64 = 0;
+    loop {
+        // Sample the state just evaluated (time st.t).
+        let t = st.t;
+        for w in 0..4 {
+            for s in 0..2 {
+                let c = &sys.contacts[w][s];
+                let sign = if s == 0 { -1.0 } else { 1.0 };
+                rise[w][s] = c.rolling_circle_height - static_rise[w][s];
+                let normal: f64 = c.points[..c.n_points].iter().map(|p| p.normal_force).sum();
+                samples[w][s] = WheelSample {
+                    p: c.vertical(),
+                    q_field: -c.lateral(),
+                    q: sign * c.lateral(),
+                    rise: rise[w][s],
+                    contact_y: c.contact_y,
+                    normal,
+                };
+            }
+        }
+        let car_roll = st.q[ix(0, dof::ROLL)];
+        let car_lat = st.q[ix(0, dof::Y)];
+        if let (Some(h), Some(every)) = (history.as_mut(), rec_every) {
+            if step % every == 0 {
+                h.rows.push(history_row(t, &st.q, &samples, &p0, &sys));
+            }
+        }
+        if let Some(reason) = diverged(&st.q, &st.v) {
+            status = RunStatus::Diverged { at_s: t, reason };
+            break;
+        }
+        if t >= scenario.wind_entry_s - 1e-12 {
+            monitors.observe(&crate::criteria::Sample {
+                t,
+                wheels: &samples,
+            });
+            if car_roll.abs() > peak_roll.abs() {
+                peak_roll = car_roll;
+            }
+            if car_lat.abs() > peak_lat.abs() {
+                peak_lat = car_lat;
+            }
+            for w in samples.iter().flatten() {
+                peaks.max_normal_force_n = peaks.max_normal_force_n.max(w.normal);
+            }
+        }
+        if detector.observe(t, &sys.contacts, &rise, car_roll) && options.stop_at_derailment {
+            break;
+        }
+        if step >= n_steps {
+            break;
+        }
+        zhai.step(&mut sys, &mut st);
+        step += 1;
+    }
+    if let Some(ev) = &detector.event {
+        if matches!(status, RunStatus::Completed) {
+            status = RunStatus::Derailed {
+                mode: ev.mode,
+                at_s: ev.at_s,
+                wheel: ev.wheel.clone(),
+            };
+        }
+    }
+    peaks.carbody_roll_deg = peak_roll.to_degrees();
+    peaks.carbody_lateral_mm = peak_lat * 1000.0;
+    let mut criteria: BTreeMap<String, CriterionResult> = monitors.report();
+    let derailed = detector.event.is_some();
+    criteria.insert(
+        "derailment".into(),
+        CriterionResult {
+            value: Some(if derailed { 1.0 } else { 0.0 }),
+            min: None,
+            max: None,
+            limit: Limit::None,
+            unit: "-".into(),
+            exceeded: derailed,
+            at_s: detector.event.as_ref().map(|e| e.at_s),
+            location: detector.event.as_ref().map(|e| e.wheel.clone()),
+            first_exceeded_s: detector.event.as_ref().map(|e| e.at_s),
+            margin: Some(if derailed { 1.0 } else { -1.0 }),
+            note: detector
+                .event
+                .as_ref()
+                .map(|e| format!("{:?}", e.mode).to_lowercase()),
+        },
+    );
+    let wall = clock.elapsed().as_secs_f64();
+    let simulated = st.t;
+    let summary = Summary {
+        scenario: scenario.clone(),
+        track: model.track.kind.to_string(),
+        outcome: status,
+        static_loads: StaticReport {
+            wheel_load_n: p0_flat,
+            weight_share_n: sys.vehicle.weight_share(),
+        },
+        criteria,
+        derailment: DerailmentReport {
+            derailed,
+            mode: detector.event.as_ref().map(|e| e.mode),
+            at_s: detector.event.as_ref().map(|e| e.at_s),
+            wheel: detector.event.as_ref().map(|e| e.wheel.clone()),
+        },
+        peaks,
+        run: RunStats {
+            steps: st.steps,
+            simulated_s: simulated,
+            wall_s: wall,
+            real_time_factor: if wall > 0.0 { simulated / wall } else { 0.0 },
+        },
+        aero: AeroNote {
+            name: model.aero.name.clone(),
+            estimate: model.aero.estimate,
+            note: if model.aero.estimate {
+                "aerodynamic coefficients are an ESTIMATE, not measured data".into()
+            } else {
+                "aerodynamic coefficients as supplied".into()
+            },
+        },
+    };
+    Ok(Outcome { summary, history })
+}
+
+/// NaN or a state beyond physical bounds.
+fn diverged(q: &[f64], v: &[f64]) -> Option<String> {
+    if let Some(i) = q[..N_DOF]
+        .iter()
+        .chain(&v[..N_DOF])
+        .position(|x| !x.is_finite())
+    {
+        return Some(format!(
+            "non-finite vehicle state (coordinate {})",
+            i % N_DOF
+        ));
+    }
+    if q[N_DOF..].iter().chain(&v[N_DOF..]).any(|x| !x.is_finite()) {
+        return Some("non-finite track state".into());
+    }
+    for b in 0..N_BODIES {
+        let y = q[ix(b, dof::Y)].abs();
+        let z = q[ix(b, dof::Z)].abs();
+        let roll = q[ix(b, dof::ROLL)].abs();
+        if y > 1.0 || z > 1.0 || roll > 1.0 {
+            return Some(format!(
+                "body {b} beyond physical bounds (|y| or |z| > 1 m or |roll| > 1 rad)"
+            ));
+        }
+    }
+    None
+}
+
+fn history_row(
+    t: f64,
+    q: &[f64],
+    samples: &[[WheelSample; 2]; 4],
+    p0: &[[f64; 2]; 4],
+    sys: &CoupledSystem,
+) -> Vec<f64> {
+    let mut r = Vec::with_capacity(90);
+    r.push(t);
+    for b in 0..N_BODIES {
+        r.push(q[ix(b, dof::Y)] * 1e3);
+        r.push(q[ix(b, dof::Z)] * 1e3);
+        r.push(q[ix(b, dof::ROLL)].to_degrees());
+        r.push(q[ix(b, dof::PITCH)].to_degrees());
+        r.push(q[ix(b, dof::YAW)].to_degrees());
+    }
+    for w in 0..4 {
+        for s in 0..2 {
+            let x = &samples[w][s];
+            r.push(x.p / 1e3);
+            r.push(x.q / 1e3);
+            r.push(x.normal / 1e3);
+            r.push((p0[w][s] - x.p.max(0.0)) / p0[w][s]);
+            // NaN (no contact) is written as the sentinel below by the exporters; keep NaN-free here.
+            r.push(if x.contact_y[0].is_nan() {
+                f64::NAN
+            } else {
+                x.contact_y[0] * 1e3
+            });
+            r.push(x.rise * 1e3);
+        }
+    }
+    let w = sys.wind_loads;
+    let ramp = if sys.steady_wind.fy != 0.0 {
+        w.fy / sys.steady_wind.fy
+    } else {
+        0.0
+    };
+    r.extend([
+        ramp,
+        w.fy / 1e3,
+        w.fz / 1e3,
+        w.mx / 1e3,
+        w.my / 1e3,
+        w.mz / 1e3,
+    ]);
+    r
+}

@@ -1,0 +1,249 @@
+//! The coupled vehicle–track system (paper §2, SPEC §3): vehicle, track, wheel–rail contact and
+//! aerodynamics assembled into one [`Dynamics`] for the integrator.
+//!
+//! This is the glue layer (STYLE §1): each subsystem owns its slice of the state; here the rail
+//! motion under each wheel goes to the contact, the contact forces go to the wheelsets and (reversed)
+//! to the rails, and the aerodynamic loads go to the car body.
+//!
+//! State layout: q = [vehicle (35) | track], v likewise; y = the vehicle's series-damper strokes.
+
+use crate::aero::{Aero, BodyLoads};
+use crate::contact::geometry::WheelsetPose;
+use crate::contact::wheel_rail::{WheelContact, WheelRail, WheelsetMotion};
+use crate::integrator::Dynamics;
+use crate::track::ring::BallastedTrack;
+use crate::track::{PerWheel, RailLoad, RailMotion};
+use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_DOF};
+
+/// The track under the vehicle.
+#[derive(Debug)]
+pub enum Track {
+    /// Rails fixed in space.
+    Rigid,
+    /// Flexible ballasted track (periodic section under each bogie).
+    Ballasted(Box<BallastedTrack>),
+}
+
+impl Track {
+    /// Track coordinates.
+    pub fn n_dof(&self) -> usize {
+        match self {
+            Track::Rigid => 0,
+            Track::Ballasted(t) => t.n_dof(),
+        }
+    }
+}
+
+/// Mirror a right-wheel-frame quantity to the left wheel (y → −y; roll, yaw change sign).
+fn mirror_motion(m: &RailMotion) -> RailMotion {
+    RailMotion {
+        y: -m.y,
+        z: m.z,
+        roll: -m.roll,
+        vy: -m.vy,
+        vz: m.vz,
+        vroll: -m.vroll,
+    }
+}
+
+/// Wheelset `(q5, v5)` = (Y, Z, φ, β, ψ) and rates on the rails `rail` (left, right): evaluates both
+/// wheels' contacts (left mirrored into the right-wheel frame), writes them and the loads on the
+/// rails (actual frame) and returns the generalized forces on the wheelset's five coordinates.
+///
+/// NOTE: the spin coordinate β receives the moment about the axle, M·a with a = (−sψcφ, cψcφ, sφ);
+/// this carries the r·ψ·F_y terms of Eq. 14.
+pub fn wheelset_contact(
+    contact: &WheelRail,
+    q5: &[f64],
+    v5: &[f64],
+    speed: f64,
+    creep: bool,
+    rail: &[RailMotion; 2],
+    contacts: &mut [WheelContact; 2],
+    loads: &mut [RailLoad; 2],
+) -> [f64; 5] {
+    let (sphi, cphi) = q5[dof::ROLL].sin_cos();
+    let (spsi, cpsi) = q5[dof::YAW].sin_cos();
+    let axle = [-spsi * cphi, cpsi * cphi, sphi];
+    let spin = -speed / contact.geometry.r0 + v5[dof::PITCH];
+    let mut gen = [0.0; 5];
+    for side in 0..2 {
+        let s = if side == 0 { -1.0 } else { 1.0 };
+        let m = WheelsetMotion {
+            pose: WheelsetPose {
+                y: s * q5[dof::Y],
+                z: q5[dof::Z],
+                roll: s * q5[dof::ROLL],
+                yaw: s * q5[dof::YAW],
+            },
+            vy: s * v5[dof::Y],
+            vz: v5[dof::Z],
+            vroll: s * v5[dof::ROLL],
+            vyaw: s * v5[dof::YAW],
+            spin,
+        };
+        let rm = if side == 0 {
+            mirror_motion(&rail[0])
+        } else {
+            rail[1]
+        };
+        let c = &mut contacts[side];
+        contact.evaluate(&m, &rm, speed, creep, c);
+        // Back to the actual frame.
+        let f = [c.force[0], s * c.force[1], c.force[2]];
+        let mo = [s * c.moment[0], c.moment[1], s * c.moment[2]];
+        gen[dof::Y] += f[1];
+        gen[dof::Z] += f[2];
+        gen[dof::ROLL] += mo[0];
+        gen[dof::YAW] += mo[2];
+        gen[dof::PITCH] += mo[0] * axle[0] + mo[1] * axle[1] + mo[2] * axle[2];
+        loads[side] = RailLoad {
+            fy: s * c.rail_load.fy,
+            fz: c.rail_load.fz,
+            mx: s * c.rail_load.mx,
+        };
+    }
+    gen
+}
+
+/// The assembled system with its work buffers.
+#[derive(Debug)]
+pub struct CoupledSystem {
+    /// Vehicle.
+    pub vehicle: Vehicle,
+    /// Track.
+    pub track: Track,
+    /// Contact model (right-wheel frame; left wheels are mirrored).
+    pub contact: WheelRail,
+    /// Aerodynamics.
+    pub aero: Aero,
+    /// Steady aerodynamic loads F0 about the car body's centre of mass.
+    pub steady_wind: BodyLoads,
+    /// Time the car body's nose enters the wind, s.
+    pub wind_entry_s: f64,
+    /// Forward speed, m/s.
+    pub speed: f64,
+    /// Whether creep forces act (false in the static solve).
+    pub creep_on: bool,
+    /// Work buffer: vehicle generalized forces.
+    force: [f64; N_DOF],
+    /// Last evaluation: rail motion under each wheel (actual frame).
+    pub rail_motion: PerWheel<RailMotion>,
+    /// Last evaluation: wheel loads on the rails (actual frame).
+    pub rail_loads: PerWheel<RailLoad>,
+    /// Last evaluation: contact of each wheel, in each wheel's right-wheel frame.
+    pub contacts: PerWheel<WheelContact>,
+    /// Last evaluation: aerodynamic loads applied.
+    pub wind_loads: BodyLoads,
+}
+
+impl CoupledSystem {
+    /// Assemble.
+    pub fn new(
+        vehicle: Vehicle,
+        track: Track,
+        contact: WheelRail,
+        aero: Aero,
+        steady_wind: BodyLoads,
+        wind_entry_s: f64,
+        speed: f64,
+    ) -> CoupledSystem {
+        CoupledSystem {
+            vehicle,
+            track,
+            contact,
+            aero,
+            steady_wind,
+            wind_entry_s,
+            speed,
+            creep_on: true,
+            force: [0.0; N_DOF],
+            rail_motion: [[RailMotion::default(); 2]; 4],
+            rail_loads: [[RailLoad::default(); 2]; 4],
+            contacts: [[WheelContact::default(); 2]; 4],
+            wind_loads: BodyLoads::default(),
+        }
+    }
+
+    /// Rail motion under every wheel for the track state (zero for a rigid track).
+    pub fn update_rail_motion(&mut self, t: f64, q: &[f64], v: &[f64]) {
+        match &mut self.track {
+            Track::Rigid => self.rail_motion = [[RailMotion::default(); 2]; 4],
+            Track::Ballasted(tr) => {
+                tr.rail_motion(t, &q[N_DOF..], &v[N_DOF..], &mut self.rail_motion)
+            }
+        }
+    }
+
+    /// Evaluate all wheel–rail contacts for vehicle state (q, v) with the current rail motion; adds
+    /// the wheelset generalized forces to `force` and stores the rail loads.
+    fn contact_forces(&mut self, q: &[f64], v: &[f64], force: &mut [f64; N_DOF]) {
+        let speed = self.speed;
+        for w in 0..4 {
+            let b = wheelset_body(w);
+            let r = 5 * b..5 * b + 5;
+            let gen = wheelset_contact(
+                &self.contact,
+                &q[r.clone()],
+                &v[r.clone()],
+                speed,
+                self.creep_on,
+                &self.rail_motion[w],
+                &mut self.contacts[w],
+                &mut self.rail_loads[w],
+            );
+            for (f, g) in force[r].iter_mut().zip(gen) {
+                *f += g;
+            }
+        }
+    }
+
+    /// Vehicle accelerations only (rails as given by `rail_motion`); used by the static solve.
+    pub fn vehicle_residual(&mut self, q: &[f64], y: &[f64], out: &mut [f64; N_DOF]) {
+        let zeros = [0.0; N_DOF];
+        let mut ydot = vec![0.0; self.vehicle.n_aux];
+        let mut force = [0.0; N_DOF];
+        self.vehicle.forces(q, &zeros, y, &mut force, &mut ydot);
+        self.contact_forces(q, &zeros, &mut force);
+        *out = force;
+    }
+}
+
+impl Dynamics for CoupledSystem {
+    fn n_q(&self) -> usize {
+        N_DOF + self.track.n_dof()
+    }
+
+    fn n_y(&self) -> usize {
+        self.vehicle.n_aux
+    }
+
+    fn eval(&mut self, t: f64, q: &[f64], v: &[f64], y: &[f64], a: &mut [f64], ydot: &mut [f64]) {
+        self.update_rail_motion(t, q, v);
+        let mut force = self.force;
+        self.vehicle.forces(q, v, y, &mut force, ydot);
+        self.vehicle.add_gyroscopic(self.speed, v, &mut force);
+        self.contact_forces(q, v, &mut force);
+        let ramp = self.aero.ramp(t, self.wind_entry_s, self.speed);
+        let w = self.steady_wind.scaled(ramp);
+        self.wind_loads = w;
+        force[ix(0, dof::Y)] += w.fy;
+        force[ix(0, dof::Z)] += w.fz;
+        force[ix(0, dof::ROLL)] += w.mx;
+        force[ix(0, dof::PITCH)] += w.my;
+        force[ix(0, dof::YAW)] += w.mz;
+        for i in 0..N_DOF {
+            a[i] = force[i] * self.vehicle.inv_mass[i];
+        }
+        self.force = force;
+        if let Track::Ballasted(tr) = &mut self.track {
+            tr.accelerations(
+                t,
+                &q[N_DOF..],
+                &v[N_DOF..],
+                &self.rail_loads,
+                &mut a[N_DOF..],
+            );
+        }
+    }
+}

@@ -1,0 +1,209 @@
+//! Whole-vehicle runs on short scenarios (SPEC §8): static equilibrium, zero wind, windward
+//! unloading, mirrored wind, time-step convergence, determinism. Rigid track unless stated (it is
+//! the fast option); the flexible track has its own tests in `track.rs` and `coupled_track.rs`.
+
+use xwind_solver::outcome::Summary;
+use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
+
+fn run(
+    kind: TrackKind,
+    sc: Scenario,
+    opt: Options,
+) -> (Summary, Option<xwind_solver::outcome::History>) {
+    let model = Model::default_model().with_track(kind);
+    let out = simulate(&model, &sc, &opt).expect("valid run");
+    (out.summary, out.history)
+}
+
+fn scenario(wind: f64, angle: f64, duration: f64) -> Scenario {
+    Scenario {
+        vehicle_speed_kmh: 300.0,
+        wind_speed_ms: wind,
+        attack_angle_deg: angle,
+        wind_entry_s: 0.2,
+        duration_s: duration,
+    }
+}
+
+#[test]
+fn static_wheel_loads_equal_the_weight_share() {
+    for kind in [TrackKind::Rigid, TrackKind::Ballasted] {
+        let (s, _) = run(kind, scenario(0.0, 90.0, 0.001), Options::default());
+        let share = s.static_loads.weight_share_n;
+        // Weight share of CRH380A_v6: (40840 + 2·2280 + 4·1901.8) kg · 9.81 / 8.
+        assert!((share - 53007.2 * 9.81 / 8.0).abs() < 1e-6);
+        for p in s.static_loads.wheel_load_n {
+            assert!(
+                (p - share).abs() / share < 0.005,
+                "{kind:?}: P0 = {p}, share {share}"
+            );
+        }
+    }
+}
+
+#[test]
+fn wheel_loads_stay_at_the_static_value_before_the_wind() {
+    // SPEC §3.5: within 1 % of P0 before the wind enters (no start-up transient).
+    let opt = Options {
+        history_interval_s: Some(1e-3),
+        ..Options::default()
+    };
+    let (s, h) = run(TrackKind::Rigid, scenario(20.0, 90.0, 0.001), opt);
+    let h = h.unwrap();
+    let p0 = s.static_loads.wheel_load_n;
+    for w in 0..4 {
+        for (side, sname) in ["L", "R"].iter().enumerate() {
+            let p = h.series(&format!("w{}{sname}_P_kN", w + 1)).unwrap();
+            let t = h.series("time_s").unwrap();
+            for (ti, pi) in t.iter().zip(&p) {
+                if *ti < 0.2 {
+                    let ref_kn = p0[2 * w + side] / 1e3;
+                    assert!(
+                        (pi - ref_kn).abs() / ref_kn < 0.01,
+                        "t = {ti}: P = {pi} kN vs {ref_kn}"
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn no_wind_no_unloading() {
+    let (s, _) = run(
+        TrackKind::Rigid,
+        scenario(0.0, 90.0, 0.5),
+        Options::default(),
+    );
+    let u = s.criteria["unloading"].value.unwrap();
+    assert!(u < 0.01, "unloading without wind {u}");
+    assert!(s.peaks.carbody_roll_deg.abs() < 1e-3);
+    assert!(!s.derailment.derailed);
+}
+
+#[test]
+fn wind_from_the_left_unloads_the_left_wheels_and_loads_the_right() {
+    let opt = Options {
+        history_interval_s: Some(1e-3),
+        ..Options::default()
+    };
+    let (s, h) = run(TrackKind::Rigid, scenario(20.0, 90.0, 0.8), opt);
+    let h = h.unwrap();
+    let p0 = s.static_loads.weight_share_n / 1e3;
+    let mean_after = |col: &str| {
+        let t = h.series("time_s").unwrap();
+        let v = h.series(col).unwrap();
+        let sel: Vec<f64> = t
+            .iter()
+            .zip(&v)
+            .filter(|(t, _)| **t > 0.6)
+            .map(|(_, v)| *v)
+            .collect();
+        sel.iter().sum::<f64>() / sel.len() as f64
+    };
+    for w in 1..=4 {
+        let (l, r) = (
+            mean_after(&format!("w{w}L_P_kN")),
+            mean_after(&format!("w{w}R_P_kN")),
+        );
+        assert!(
+            l < 0.9 * p0 && r > 1.1 * p0,
+            "wheelset {w}: L {l} kN, R {r} kN, P0 {p0}"
+        );
+    }
+    assert!(
+        s.peaks.carbody_roll_deg > 0.5,
+        "car body rolls toward leeward (+)"
+    );
+    assert!(
+        s.peaks.carbody_lateral_mm > 10.0,
+        "car body moves toward leeward (+y)"
+    );
+    assert_eq!(
+        s.criteria["unloading"]
+            .location
+            .as_deref()
+            .map(|w| w.ends_with('L')),
+        Some(true)
+    );
+}
+
+#[test]
+fn wind_from_the_right_mirrors_wind_from_the_left() {
+    let (l, _) = run(
+        TrackKind::Rigid,
+        scenario(18.0, 90.0, 0.6),
+        Options::default(),
+    );
+    let (r, _) = run(
+        TrackKind::Rigid,
+        scenario(18.0, 270.0, 0.6),
+        Options::default(),
+    );
+    for key in [
+        "unloading",
+        "overturning",
+        "nadal",
+        "axle_sum",
+        "prudhomme",
+        "wheel_rise",
+    ] {
+        let (a, b) = (
+            l.criteria[key].value.unwrap(),
+            r.criteria[key].value.unwrap(),
+        );
+        assert!(
+            (a - b).abs() <= 1e-6 * a.abs().max(1e-3),
+            "{key}: {a} vs {b}"
+        );
+    }
+    let (wl, wr) = (
+        l.criteria["unloading"].location.clone().unwrap(),
+        r.criteria["unloading"].location.clone().unwrap(),
+    );
+    assert_eq!(wl.replace('L', "R"), wr, "mirrored wheel");
+    assert!((l.peaks.carbody_roll_deg + r.peaks.carbody_roll_deg).abs() < 1e-6);
+    assert!((l.peaks.carbody_lateral_mm + r.peaks.carbody_lateral_mm).abs() < 1e-6);
+}
+
+#[test]
+fn halving_the_time_step_changes_every_criterion_by_less_than_one_percent() {
+    let sc = scenario(20.0, 90.0, 0.8);
+    let (a, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
+    let (b, _) = run(
+        TrackKind::Rigid,
+        sc,
+        Options {
+            dt_s: 5e-5,
+            ..Options::default()
+        },
+    );
+    for (key, ca) in &a.criteria {
+        let cb = &b.criteria[key];
+        for (x, y) in [(ca.value, cb.value), (ca.min, cb.min), (ca.max, cb.max)] {
+            if let (Some(x), Some(y)) = (x, y) {
+                // Criteria that stay at zero (no L/V above 0.8) compare absolutely.
+                let tol = 0.01 * x.abs().max(1e-9);
+                assert!(
+                    (x - y).abs() <= tol.max(1e-6),
+                    "{key}: {x} at Δt = 1e-4 vs {y} at 5e-5"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn the_same_run_twice_gives_identical_results() {
+    let sc = scenario(20.0, 75.0, 0.4);
+    let (mut a, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
+    let (mut b, _) = run(TrackKind::Rigid, sc, Options::default());
+    a.run.wall_s = 0.0;
+    b.run.wall_s = 0.0;
+    a.run.real_time_factor = 0.0;
+    b.run.real_time_factor = 0.0;
+    assert_eq!(
+        serde_json::to_string(&a).unwrap(),
+        serde_json::to_string(&b).unwrap()
+    );
+}

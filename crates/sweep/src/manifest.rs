@@ -1,0 +1,177 @@
+//! `manifest.json`: what a sweep was run with (resolved sweep and model, their sources, whether
+//! the aerodynamic coefficients are an estimate), by which program, how long it took and on how
+//! many threads. Unlike `boundaries.json` it holds wall times, so it differs between runs.
+
+use serde::{Deserialize, Serialize};
+use serde_json::{json, Value};
+
+use crate::search::{SecantVariable, WIND_RESOLUTION_MS};
+use crate::spec::SweepSpec;
+use crate::{PROGRAM_VERSION, SEARCH_VERSION};
+
+/// Schema identifier of `manifest.json`.
+pub const MANIFEST_SCHEMA: &str = "xwind.manifest/1";
+/// File name of the manifest.
+pub const MANIFEST_FILE: &str = "manifest.json";
+
+/// The program that wrote the results.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ProgramInfo {
+    /// `xwind`.
+    pub name: String,
+    /// Program version.
+    pub version: String,
+}
+
+/// Where the inputs came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Sources {
+    /// `built-in` or the model file named by the sweep.
+    pub model: String,
+    /// Vehicle parameter set: `{ "name", "source" }` from the model.
+    pub vehicle: Value,
+    /// Track parameter set: `{ "kind", "name", "source" }` from the model.
+    pub track: Value,
+    /// Aerodynamic coefficients: `{ "name", "source", "estimate" }` from the model.
+    pub aero: Value,
+    /// Overrides applied to the model, by key path.
+    pub overrides: Value,
+}
+
+/// The search settings.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SearchInfo {
+    /// Search algorithm version (part of the configuration hash).
+    pub algorithm: String,
+    /// Variable of the secant step.
+    pub secant_variable: SecantVariable,
+    /// Resolution of the winds asked for, m/s.
+    pub wind_resolution_ms: f64,
+    /// Zero wind (when U_min = 0) is taken as not exceeded without a run.
+    pub zero_wind_assumed_safe: bool,
+}
+
+/// This session's execution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunInfo {
+    /// Wall time of this session, s.
+    pub wall_s: f64,
+    /// Worker threads.
+    pub threads: usize,
+    /// Simulations run in this session.
+    pub simulations_run: usize,
+    /// Runs replayed from the journal.
+    pub simulations_reused: usize,
+    /// Whether the session started over (`--fresh`).
+    pub fresh: bool,
+    /// Warnings of this session (e.g. a torn journal line).
+    pub warnings: Vec<String>,
+}
+
+/// The content of `manifest.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Manifest {
+    /// [`MANIFEST_SCHEMA`].
+    pub schema: String,
+    /// The program.
+    pub program: ProgramInfo,
+    /// Configuration hash (as in the journal header and `boundaries.json`).
+    pub config_hash: String,
+    /// `true` when the aerodynamic coefficients are an estimate (`model.aero.estimate`).
+    pub aero_estimate: bool,
+    /// A sentence for readers when they are.
+    pub aero_note: Option<String>,
+    /// Where the inputs came from.
+    pub sources: Sources,
+    /// The resolved sweep.
+    pub sweep: Value,
+    /// The resolved model (every parameter, defaults included).
+    pub model: Value,
+    /// Search settings.
+    pub search: SearchInfo,
+    /// This session.
+    pub run: RunInfo,
+    /// Files in the results folder written by the sweep.
+    pub outputs: Vec<String>,
+}
+
+fn pick(model: &Value, section: &str, keys: &[&str]) -> Value {
+    let mut out = serde_json::Map::new();
+    for k in keys {
+        let v = model
+            .pointer(&format!("/{section}/{k}"))
+            .cloned()
+            .unwrap_or(Value::Null);
+        out.insert((*k).to_string(), v);
+    }
+    Value::Object(out)
+}
+
+impl Manifest {
+    /// The manifest of a sweep session.
+    pub fn new(spec: &SweepSpec, run: RunInfo) -> Manifest {
+        let model = serde_json::to_value(&spec.model).unwrap_or(Value::Null);
+        let aero_estimate = model
+            .pointer("/aero/estimate")
+            .and_then(Value::as_bool)
+            .unwrap_or(false);
+        let aero_name = model
+            .pointer("/aero/name")
+            .and_then(Value::as_str)
+            .unwrap_or("?")
+            .to_string();
+        let sources = Sources {
+            model: spec
+                .model_section
+                .file
+                .clone()
+                .unwrap_or_else(|| String::from("built-in")),
+            vehicle: pick(&model, "vehicle", &["name", "source"]),
+            track: pick(&model, "track", &["kind", "name", "source"]),
+            aero: pick(&model, "aero", &["name", "source", "estimate"]),
+            overrides: json!(spec.model_section.overrides),
+        };
+        Manifest {
+            schema: MANIFEST_SCHEMA.to_string(),
+            program: ProgramInfo {
+                name: String::from("xwind"),
+                version: PROGRAM_VERSION.to_string(),
+            },
+            config_hash: spec.config_hash(),
+            aero_estimate,
+            aero_note: aero_estimate.then(|| {
+                format!(
+                    "The aerodynamic coefficients ('{aero_name}') are an ESTIMATE, not measured data: \
+                     critical wind speeds scale with them. Supply your own table for quantitative use."
+                )
+            }),
+            sources,
+            sweep: serde_json::to_value(spec.resolved()).unwrap_or(Value::Null),
+            model,
+            search: SearchInfo {
+                algorithm: SEARCH_VERSION.to_string(),
+                secant_variable: spec.search_config().secant_variable,
+                wind_resolution_ms: WIND_RESOLUTION_MS,
+                zero_wind_assumed_safe: spec.wind_speed_ms.min == 0.0,
+            },
+            run,
+            outputs: vec![
+                crate::journal::JOURNAL_FILE.to_string(),
+                crate::boundaries::BOUNDARIES_FILE.to_string(),
+                MANIFEST_FILE.to_string(),
+            ],
+        }
+    }
+
+    /// The JSON text written to `manifest.json`.
+    pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string_pretty(self).expect("manifest serialises");
+        s.push('\n');
+        s
+    }
+}

@@ -1,0 +1,127 @@
+//! What the search needs from one simulation: per criterion whether its limit was exceeded, the
+//! normalised margin, the value for reporting, and how the run ended.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use xwind_solver::{Outcome, RunStatus};
+
+/// One criterion as seen by one run.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CriterionObs {
+    /// The limit was exceeded at some time during the run (for `derailment`: the vehicle derailed).
+    pub exceeded: bool,
+    /// Normalised margin, > 0 exceeded, < 0 safe (value/limit − 1; ±1 for `derailment`). `None`
+    /// when the criterion could not be evaluated; the search then bisects.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub margin: Option<f64>,
+    /// Extreme value over the run, in the criterion's unit (for reporting only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub value: Option<f64>,
+    /// Smallest value (contact position), mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<f64>,
+    /// Largest value (contact position), mm.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<f64>,
+}
+
+/// Everything a sweep keeps of one simulation (no time histories: sweep memory stays bounded).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RunRecord {
+    /// How the run ended. A diverged run carries no criterion values: it is never turned into a
+    /// number.
+    pub outcome: RunStatus,
+    /// Criteria by key (empty for a diverged run).
+    pub criteria: BTreeMap<String, CriterionObs>,
+}
+
+/// Keep only finite numbers (JSON has no NaN; a NaN margin must never steer the search).
+fn finite(x: Option<f64>) -> Option<f64> {
+    x.filter(|v| v.is_finite())
+}
+
+impl RunRecord {
+    /// Map a solver outcome to what the search needs.
+    ///
+    /// A diverged run keeps no criterion values. If the solver's summary lacks a `derailment`
+    /// entry, one is derived from the run status (exceeded = derailed, margin ±1).
+    pub fn from_outcome(outcome: &Outcome) -> RunRecord {
+        let summary = &outcome.summary;
+        let status = summary.outcome.clone();
+        if matches!(status, RunStatus::Diverged { .. }) {
+            return RunRecord::diverged_from(status);
+        }
+        let mut criteria = BTreeMap::new();
+        for (key, c) in &summary.criteria {
+            criteria.insert(
+                key.clone(),
+                CriterionObs {
+                    exceeded: c.exceeded,
+                    margin: finite(c.margin),
+                    value: finite(c.value),
+                    min: finite(c.min),
+                    max: finite(c.max),
+                },
+            );
+        }
+        criteria.entry("derailment".to_string()).or_insert_with(|| {
+            let derailed = matches!(status, RunStatus::Derailed { .. });
+            CriterionObs {
+                exceeded: derailed,
+                margin: Some(if derailed { 1.0 } else { -1.0 }),
+                value: None,
+                min: None,
+                max: None,
+            }
+        });
+        RunRecord {
+            outcome: status,
+            criteria,
+        }
+    }
+
+    /// A diverged run: status only, no criterion values.
+    pub fn diverged(at_s: f64, reason: impl Into<String>) -> RunRecord {
+        RunRecord::diverged_from(RunStatus::Diverged {
+            at_s,
+            reason: reason.into(),
+        })
+    }
+
+    fn diverged_from(status: RunStatus) -> RunRecord {
+        RunRecord {
+            outcome: status,
+            criteria: BTreeMap::new(),
+        }
+    }
+
+    /// Whether the run diverged.
+    pub fn is_diverged(&self) -> bool {
+        matches!(self.outcome, RunStatus::Diverged { .. })
+    }
+
+    /// Whether the vehicle derailed.
+    pub fn is_derailed(&self) -> bool {
+        matches!(self.outcome, RunStatus::Derailed { .. })
+    }
+
+    /// Short status word: `completed`, `derailed` or `diverged`.
+    pub fn status_word(&self) -> &'static str {
+        match self.outcome {
+            RunStatus::Completed => "completed",
+            RunStatus::Derailed { .. } => "derailed",
+            RunStatus::Diverged { .. } => "diverged",
+        }
+    }
+
+    /// What this run says about criterion `key`: `None` if the run diverged or did not evaluate it.
+    pub fn criterion(&self, key: &str) -> Option<&CriterionObs> {
+        if self.is_diverged() {
+            return None;
+        }
+        self.criteria.get(key)
+    }
+}

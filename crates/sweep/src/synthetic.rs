@@ -1,0 +1,242 @@
+//! A synthetic, physics-shaped simulator for tests and benchmarks of the search, journal and
+//! executor (no vehicle dynamics: each criterion is a closed-form monotone function of the wind).
+//!
+//! Shapes follow the physics of a crosswind run (paper §4): the relative wind of Eqs. 32–33 gives
+//! V_res² and the yaw angle β; side-force and roll-moment coefficients rise with β and flatten;
+//! the loads ∝ C(β)·V_res². Then:
+//! unloading ΔV/V grows with the roll load and **saturates** at 1 (wheel lift);
+//! overturning, L/V ratios and the axle force grow smoothly; the L/V duration criteria are **flat
+//! at −1** until L/V passes its level; wheel rise is flat until lift-off, then steep; derailment
+//! is a **step**. At low attack angles several criteria are **never reached** below 60 m/s.
+//! A small deterministic ripple (±2·10⁻⁴ in margin, below [`crate::MARGIN_NOISE`]) imitates
+//! sleeper-passing noise.
+
+use std::collections::BTreeMap;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
+
+use xwind_solver::outcome::DerailmentMode;
+use xwind_solver::{InputError, RunStatus, CRITERIA};
+
+use crate::grid::GridPoint;
+use crate::record::{CriterionObs, RunRecord};
+use crate::simulator::Simulator;
+
+/// Scale factors of the synthetic criteria (1.0 = the reference shapes).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SyntheticPhysics {
+    /// Scale of the roll load (unloading, overturning, wheel rise, derailment).
+    pub roll_scale: f64,
+    /// Scale of the side load (L/V ratios, axle force, contact position).
+    pub side_scale: f64,
+    /// Unsaturated unloading at which the vehicle derails.
+    pub derail_at: f64,
+    /// Ripple amplitude in margin units.
+    pub ripple: f64,
+}
+
+impl Default for SyntheticPhysics {
+    fn default() -> Self {
+        SyntheticPhysics {
+            roll_scale: 1.0,
+            side_scale: 1.0,
+            derail_at: 1.3,
+            ripple: 2e-4,
+        }
+    }
+}
+
+/// Margin of a value against an upper limit.
+fn margin(value: f64, limit: f64) -> f64 {
+    value / limit - 1.0
+}
+
+impl SyntheticPhysics {
+    /// Roll and side loads at (V_T, α_w, U): `x` ≈ ΔV/V before saturation, `y` ≈ a side-force
+    /// index (both 0 at zero wind).
+    pub fn loads(&self, v_kmh: f64, alpha_deg: f64, u: f64) -> (f64, f64) {
+        let v = v_kmh / 3.6;
+        let a = alpha_deg.to_radians();
+        let along = v + u * a.cos();
+        let across = (u * a.sin()).abs();
+        let vres2 = along * along + across * across;
+        let beta = across.atan2(along);
+        let cmx = 4.0 * (beta / 0.7).tanh();
+        let cy = 5.0 * (beta / 0.8).tanh();
+        let x = self.roll_scale * 8.0e-5 * cmx * vres2;
+        let y = self.side_scale * 5.0e-5 * cy * vres2;
+        (x, y)
+    }
+
+    /// The criterion values and margins at (V_T, α_w, U): key → (value, margin).
+    pub fn criteria(
+        &self,
+        v_kmh: f64,
+        alpha_deg: f64,
+        u: f64,
+    ) -> BTreeMap<&'static str, (f64, f64)> {
+        let (x, y) = self.loads(v_kmh, alpha_deg, u);
+        let ripple = self.ripple * (13.7 * u + 0.01 * v_kmh).sin();
+        let v = v_kmh / 3.6;
+        let unloading = x.min(1.0);
+        let overturning = (0.93 * x + 0.02).min(1.0);
+        let nadal = 0.1 + 0.75 * y * (1.0 + 0.3 * x);
+        let axle_sum = 0.2 + 1.1 * y + 0.3 * x * x;
+        let bogie_side = 0.05 + 0.55 * y;
+        let prudhomme_kn = 3.0 + 45.0 * y;
+        let lv_time_s = 0.4 * (nadal - 0.8).max(0.0);
+        let lv_distance_m = lv_time_s * v;
+        let lift = (x - 0.95).max(0.0);
+        let wheel_rise_mm = 0.3 * x.min(0.95) + 40.0 * lift + 400.0 * lift * lift;
+        let contact_mm = 4.0 + 30.0 * y + 10.0 * (x - 0.9).max(0.0);
+        let derailed = x > self.derail_at;
+        let mut m = BTreeMap::new();
+        let mut put = |k: &'static str, value: f64, mg: f64| {
+            m.insert(k, (value, mg));
+        };
+        put("unloading", unloading, margin(unloading, 0.8) + ripple);
+        put(
+            "overturning",
+            overturning,
+            margin(overturning, 0.8) + ripple,
+        );
+        put("nadal", nadal, margin(nadal, 0.8) + ripple);
+        put("axle_sum", axle_sum, margin(axle_sum, 1.5) + ripple);
+        put("bogie_side", bogie_side, margin(bogie_side, 0.6) + ripple);
+        put(
+            "prudhomme",
+            prudhomme_kn,
+            margin(prudhomme_kn, 57.0) + ripple,
+        );
+        put("lv_time", lv_time_s, margin(lv_time_s, 0.05));
+        put("lv_distance", lv_distance_m, margin(lv_distance_m, 1.5));
+        put("wheel_rise", wheel_rise_mm, margin(wheel_rise_mm, 28.272));
+        put(
+            "contact_position",
+            -contact_mm,
+            margin(contact_mm, 38.875) + ripple,
+        );
+        put(
+            "derailment",
+            f64::from(u8::from(derailed)),
+            if derailed { 1.0 } else { -1.0 },
+        );
+        m
+    }
+
+    /// The run record at (V_T, α_w, U).
+    pub fn record(&self, v_kmh: f64, alpha_deg: f64, u: f64) -> RunRecord {
+        let mut criteria = BTreeMap::new();
+        let mut derailed = false;
+        for (k, (value, mg)) in self.criteria(v_kmh, alpha_deg, u) {
+            let exceeded = mg > 0.0;
+            if k == "derailment" {
+                derailed = exceeded;
+            }
+            criteria.insert(
+                k.to_string(),
+                CriterionObs {
+                    exceeded,
+                    margin: Some(mg),
+                    value: Some(value),
+                    min: None,
+                    max: None,
+                },
+            );
+        }
+        debug_assert_eq!(criteria.len(), CRITERIA.len());
+        let outcome = if derailed {
+            RunStatus::Derailed {
+                mode: DerailmentMode::Overturning,
+                at_s: 1.0,
+                wheel: String::from("w1 L"),
+            }
+        } else {
+            RunStatus::Completed
+        };
+        RunRecord { outcome, criteria }
+    }
+
+    /// The true critical wind of `key` in `[u_min, u_max]` by fine bisection (`None`: not
+    /// exceeded at `u_max`; `Some(u_min)`: exceeded at `u_min`).
+    pub fn true_critical(
+        &self,
+        key: &str,
+        v_kmh: f64,
+        alpha_deg: f64,
+        u_min: f64,
+        u_max: f64,
+    ) -> Option<f64> {
+        let exceeded = |u: f64| self.criteria(v_kmh, alpha_deg, u)[key].1 > 0.0;
+        if !exceeded(u_max) {
+            return None;
+        }
+        if exceeded(u_min) {
+            return Some(u_min);
+        }
+        let (mut lo, mut hi) = (u_min, u_max);
+        while hi - lo > 1e-9 {
+            let mid = 0.5 * (lo + hi);
+            if exceeded(mid) {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+        Some(hi)
+    }
+}
+
+/// Which runs of a [`SyntheticSimulator`] diverge.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum Divergence {
+    /// None.
+    #[default]
+    Never,
+    /// Every run with a wind in `[from, to]` m/s.
+    Band {
+        /// Lower end, m/s.
+        from: f64,
+        /// Upper end, m/s.
+        to: f64,
+    },
+}
+
+/// A [`Simulator`] backed by [`SyntheticPhysics`], counting its runs.
+#[derive(Debug, Clone, Default)]
+pub struct SyntheticSimulator {
+    /// The closed-form criteria.
+    pub physics: SyntheticPhysics,
+    /// Which runs diverge.
+    pub divergence: Divergence,
+    /// Runs made so far (shared between clones).
+    pub runs: Arc<AtomicUsize>,
+    /// Set `cancel` once this many runs have been made (to test interruption).
+    pub cancel_after: Option<(usize, Arc<std::sync::atomic::AtomicBool>)>,
+}
+
+impl SyntheticSimulator {
+    /// Runs made so far.
+    pub fn run_count(&self) -> usize {
+        self.runs.load(Ordering::SeqCst)
+    }
+}
+
+impl Simulator for SyntheticSimulator {
+    fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError> {
+        let n = self.runs.fetch_add(1, Ordering::SeqCst) + 1;
+        if let Some((k, flag)) = &self.cancel_after {
+            if n >= *k {
+                flag.store(true, Ordering::SeqCst);
+            }
+        }
+        if let Divergence::Band { from, to } = self.divergence {
+            if wind_ms >= from && wind_ms <= to {
+                return Ok(RunRecord::diverged(0.5, "synthetic divergence"));
+            }
+        }
+        Ok(self
+            .physics
+            .record(point.vehicle_speed_kmh, point.attack_angle_deg, wind_ms))
+    }
+}

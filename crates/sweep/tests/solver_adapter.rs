@@ -1,0 +1,114 @@
+//! The real adapter around `xwind_solver::simulate`, with the solver function stubbed: scenario
+//! building, outcome mapping (diverged → no numbers, non-finite margins dropped), error passing.
+
+mod common;
+
+use serde_json::json;
+use xwind_solver::{InputError, Model, Options, Outcome, Scenario};
+use xwind_sweep::{GridPoint, RunRecord, SimulationSection, Simulator, SolverSimulator};
+
+fn outcome(status: serde_json::Value, margin: f64, exceeded: bool) -> Outcome {
+    let crit = |m: f64, e: bool| {
+        json!({ "value": m + 1.0, "limit": 0.8, "unit": "-", "exceeded": e, "at_s": 1.0,
+                "where": "w1 L", "first_exceeded_s": null, "margin": m })
+    };
+    serde_json::from_value(json!({
+        "summary": {
+            "scenario": { "vehicle_speed_kmh": 300.0, "wind_speed_ms": 20.0, "attack_angle_deg": 90.0,
+                          "wind_entry_s": 0.2, "duration_s": 3.0 },
+            "track": "rigid",
+            "outcome": status,
+            "static": { "wheel_load_n": [1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0, 1.0], "weight_share_n": 1.0 },
+            "criteria": { "unloading": crit(margin, exceeded), "nadal": crit(-0.5, false) },
+            "derailment": { "derailed": false, "mode": null, "at_s": null, "wheel": null },
+            "peaks": { "carbody_roll_deg": 0.0, "carbody_lateral_mm": 0.0, "max_normal_force_n": 0.0 },
+            "run": { "steps": 1, "simulated_s": 3.2, "wall_s": 0.1, "real_time_factor": 32.0 },
+            "aero": { "name": "ice2-estimate", "estimate": true, "note": "" }
+        },
+        "history": null
+    }))
+    .expect("outcome JSON matches the solver's types")
+}
+
+fn stub(_m: &Model, sc: &Scenario, opt: &Options) -> Result<Outcome, InputError> {
+    assert_eq!(opt.history_interval_s, None, "sweeps keep no histories");
+    assert!(opt.stop_at_derailment);
+    assert_eq!(opt.dt_s, 5e-5);
+    assert_eq!((sc.vehicle_speed_kmh, sc.attack_angle_deg), (325.0, 75.0));
+    assert_eq!((sc.wind_entry_s, sc.duration_s), (0.3, 2.5));
+    match sc.wind_speed_ms {
+        w if w > 50.0 => Ok(outcome(
+            json!({ "status": "diverged", "at_s": 1.5, "reason": "NaN" }),
+            9.0,
+            true,
+        )),
+        w if w > 40.0 => Err(InputError::new("dt_s", "beyond the stability limit")),
+        w => Ok(outcome(
+            json!({ "status": "completed" }),
+            w / 20.0 - 1.0,
+            w > 20.0,
+        )),
+    }
+}
+
+fn point() -> GridPoint {
+    GridPoint {
+        index: 3,
+        speed_index: 1,
+        angle_index: 1,
+        vehicle_speed_kmh: 325.0,
+        attack_angle_deg: 75.0,
+    }
+}
+
+fn sim() -> SolverSimulator {
+    let section = SimulationSection {
+        duration_s: 2.5,
+        dt_s: 5e-5,
+        wind_entry_s: 0.3,
+    };
+    SolverSimulator::new(Model::default_model(), section, stub)
+}
+
+#[test]
+fn builds_the_scenario_and_maps_the_outcome() {
+    let rec = sim().run(&point(), 25.0).unwrap();
+    let u = rec.criterion("unloading").unwrap();
+    assert!(u.exceeded);
+    assert_eq!(u.margin, Some(0.25));
+    assert_eq!(u.value, Some(1.25));
+    assert!(!rec.criterion("nadal").unwrap().exceeded);
+    // No derailment entry in the summary: derived from the status.
+    let d = rec.criterion("derailment").unwrap();
+    assert_eq!((d.exceeded, d.margin), (false, Some(-1.0)));
+    assert_eq!(rec.status_word(), "completed");
+}
+
+#[test]
+fn a_diverged_run_carries_no_numbers() {
+    let rec = sim().run(&point(), 55.0).unwrap();
+    assert!(rec.is_diverged());
+    assert!(rec.criteria.is_empty());
+    assert!(rec.criterion("unloading").is_none());
+    let text = serde_json::to_string(&rec).unwrap();
+    assert!(
+        text.contains("\"status\":\"diverged\"") && text.contains("\"criteria\":{}"),
+        "{text}"
+    );
+}
+
+#[test]
+fn input_errors_are_passed_on() {
+    let e = sim().run(&point(), 45.0).unwrap_err();
+    assert_eq!(e.key, "dt_s");
+}
+
+#[test]
+fn non_finite_margins_are_dropped() {
+    let mut o = outcome(json!({ "status": "completed" }), 0.0, false);
+    o.summary.criteria.get_mut("unloading").unwrap().margin = Some(f64::NAN);
+    o.summary.criteria.get_mut("nadal").unwrap().value = Some(f64::INFINITY);
+    let rec = RunRecord::from_outcome(&o);
+    assert_eq!(rec.criterion("unloading").unwrap().margin, None);
+    assert_eq!(rec.criterion("nadal").unwrap().value, None);
+}

@@ -1,0 +1,293 @@
+//! Sweep files: the SPEC example parses; every validation error names its key and the allowed
+//! range; model overrides are applied and re-validated; the configuration hash is stable.
+
+mod common;
+
+use common::sweep_json;
+use serde_json::{json, Value};
+use xwind_solver::{Model, TrackKind, CRITERIA};
+use xwind_sweep::{SpecError, SweepFile, SweepSpec};
+
+const SPEC_EXAMPLE: &str = r#"{
+  "name": "fig12a",
+  "description": "Safety boundaries vs vehicle speed, wind perpendicular (paper Fig. 12a)",
+  "model": { "vehicle": "crh380a", "track": "ballasted", "aero": "ice2-estimate" },
+  "simulation": { "duration_s": 3.0, "dt_s": 1e-4, "wind_entry_s": 0.2 },
+  "grid": { "vehicle_speed_kmh": [200, 225, 250, 275, 300, 325, 350, 375, 400], "attack_angle_deg": [90] },
+  "wind_speed_ms": { "min": 0.0, "max": 60.0, "tolerance": 0.1 },
+  "criteria": "all"
+}"#;
+
+/// The error of the SPEC example with `edit` applied to its JSON.
+fn error_with(edit: impl FnOnce(&mut Value)) -> SpecError {
+    let mut v: Value = serde_json::from_str(SPEC_EXAMPLE).unwrap();
+    edit(&mut v);
+    SweepSpec::from_json(&v.to_string()).expect_err("must be refused")
+}
+
+#[track_caller]
+fn assert_key(e: &SpecError, key: &str, words: &[&str]) {
+    assert_eq!(e.key, key, "{e}");
+    for w in words {
+        assert!(e.to_string().contains(w), "'{w}' missing in: {e}");
+    }
+}
+
+#[test]
+fn the_spec_example_is_valid() {
+    let spec = SweepSpec::from_json(SPEC_EXAMPLE).unwrap();
+    assert_eq!(
+        spec.criteria,
+        CRITERIA.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    );
+    assert_eq!(spec.points().len(), 9);
+    assert_eq!(spec.model.track.kind, TrackKind::Ballasted);
+    let p = spec.points()[4];
+    assert_eq!(
+        (p.index, p.speed_index, p.angle_index, p.vehicle_speed_kmh),
+        (4, 4, 0, 300.0)
+    );
+}
+
+#[test]
+fn defaults_fill_optional_sections() {
+    let text = r#"{ "name": "q", "grid": { "vehicle_speed_kmh": [300], "attack_angle_deg": [90] },
+                   "wind_speed_ms": { "max": 40 } }"#;
+    let spec = SweepSpec::from_json(text).unwrap();
+    assert_eq!(spec.simulation.dt_s, 1e-4);
+    assert_eq!(spec.simulation.duration_s, 3.0);
+    assert_eq!(spec.simulation.wind_entry_s, 0.2);
+    assert_eq!(
+        (spec.wind_speed_ms.min, spec.wind_speed_ms.tolerance),
+        (0.0, 0.1)
+    );
+    assert_eq!(spec.criteria.len(), 11);
+}
+
+#[test]
+fn errors_name_the_key_and_the_allowed_range() {
+    assert_key(
+        &error_with(|v| v["grid"]["vehicle_speed_kmh"] = json!([])),
+        "grid.vehicle_speed_kmh",
+        &["empty"],
+    );
+    assert_key(
+        &error_with(|v| v["grid"]["attack_angle_deg"] = json!([])),
+        "grid.attack_angle_deg",
+        &["empty"],
+    );
+    assert_key(
+        &error_with(|v| v["wind_speed_ms"]["min"] = json!(70.0)),
+        "wind_speed_ms.min",
+        &["below wind_speed_ms.max"],
+    );
+    assert_key(
+        &error_with(|v| v["wind_speed_ms"]["min"] = json!(60.0)),
+        "wind_speed_ms.min",
+        &["below"],
+    );
+    assert_key(
+        &error_with(|v| v["wind_speed_ms"]["tolerance"] = json!(0.0)),
+        "wind_speed_ms.tolerance",
+        &["[0.001, max − min = 60]"],
+    );
+    assert_key(
+        &error_with(|v| v["wind_speed_ms"]["tolerance"] = json!(-1.0)),
+        "wind_speed_ms.tolerance",
+        &["got -1"],
+    );
+    assert_key(
+        &error_with(|v| v["wind_speed_ms"]["max"] = json!(120.0)),
+        "wind_speed_ms.max",
+        &["[0, 100]"],
+    );
+    assert_key(
+        &error_with(|v| v["criteria"] = json!(["nadal", "nadall"])),
+        "criteria[1]",
+        &["unknown criterion 'nadall'", "unloading"],
+    );
+    assert_key(
+        &error_with(|v| v["criteria"] = json!(["nadal", "nadal"])),
+        "criteria[1]",
+        &["twice"],
+    );
+    assert_key(
+        &error_with(|v| v["criteria"] = json!([])),
+        "criteria",
+        &["empty"],
+    );
+    assert_key(
+        &error_with(|v| v["criteria"] = json!("some")),
+        "criteria",
+        &["\"all\" or a list"],
+    );
+    assert_key(
+        &error_with(|v| v["grid"]["attack_angle_deg"] = json!([45, 90, 90])),
+        "grid.attack_angle_deg[2]",
+        &["duplicate value 90"],
+    );
+    assert_key(
+        &error_with(|v| v["grid"]["attack_angle_deg"] = json!([90, 45])),
+        "grid.attack_angle_deg[1]",
+        &["increasing"],
+    );
+    assert_key(
+        &error_with(|v| v["grid"]["vehicle_speed_kmh"] = json!([5, 300])),
+        "grid.vehicle_speed_kmh[0]",
+        &["[10, 600] km/h", "got 5"],
+    );
+    assert_key(
+        &error_with(|v| v["grid"]["attack_angle_deg"] = json!([400])),
+        "grid.attack_angle_deg[0]",
+        &["[0, 360] degrees"],
+    );
+    assert_key(
+        &error_with(|v| v["simulation"]["dt_s"] = json!(0.5)),
+        "simulation.dt_s",
+        &["[0.0000001, 0.01] s"],
+    );
+    assert_key(
+        &error_with(|v| v["simulation"]["duration_s"] = json!(0.0)),
+        "simulation.duration_s",
+        &["[0.001, 600] s"],
+    );
+    assert_key(
+        &error_with(|v| v["name"] = json!("../up")),
+        "name",
+        &["not a valid name"],
+    );
+    assert_key(
+        &error_with(|v| v["model"]["vehicle"] = json!("ice3")),
+        "model.vehicle",
+        &["crh380a"],
+    );
+    assert_key(
+        &error_with(|v| v["model"]["aero"] = json!("measured")),
+        "model.aero",
+        &["ice2-estimate"],
+    );
+}
+
+#[test]
+fn parse_errors_name_the_key_path() {
+    let e = error_with(|v| v["grid"]["spacing"] = json!(3));
+    assert_eq!(e.key, "grid.spacing", "{e}");
+    assert!(e.message.contains("unknown field"), "{e}");
+    let e = error_with(|v| v["model"]["track"] = json!("slab"));
+    assert_eq!(e.key, "model.track", "{e}");
+    assert!(
+        e.message.contains("ballasted") && e.message.contains("rigid"),
+        "{e}"
+    );
+    let e = error_with(|v| v["grid"]["vehicle_speed_kmh"] = json!([300, "fast"]));
+    assert_eq!(e.key, "grid.vehicle_speed_kmh[1]", "{e}");
+    let e = error_with(|v| {
+        v.as_object_mut().unwrap().remove("wind_speed_ms");
+    });
+    assert!(e.message.contains("missing field `wind_speed_ms`"), "{e}");
+    // JSON has no NaN; huge numbers are refused by the parser, NaN from code by validation.
+    let e =
+        SweepSpec::from_json(&SPEC_EXAMPLE.replace("\"max\": 60.0", "\"max\": 1e999")).unwrap_err();
+    assert_eq!(e.key, "wind_speed_ms.max", "{e}");
+    let mut file = SweepFile::from_json(SPEC_EXAMPLE).unwrap();
+    file.simulation.dt_s = f64::NAN;
+    let e = SweepSpec::from_file(file, None).unwrap_err();
+    assert_key(&e, "simulation.dt_s", &["finite", "got NaN"]);
+}
+
+#[test]
+fn overrides_are_applied_and_revalidated() {
+    let mut v: Value = serde_json::from_str(SPEC_EXAMPLE).unwrap();
+    v["model"]["track"] = json!("rigid");
+    v["model"]["overrides"] = json!({ "criteria.unloading": 0.9, "name": "variant" });
+    let spec = SweepSpec::from_json(&v.to_string()).unwrap();
+    assert_eq!(spec.model.criteria.unloading, 0.9);
+    assert_eq!(spec.model.name, "variant");
+    assert_eq!(spec.model.track.kind, TrackKind::Rigid);
+
+    v["model"]["overrides"] = json!({ "criteria.unloadin": 0.9 });
+    let e = SweepSpec::from_json(&v.to_string()).unwrap_err();
+    assert_key(
+        &e,
+        "model.overrides.criteria.unloadin",
+        &["no key 'unloadin'", "unloading"],
+    );
+
+    v["model"]["overrides"] = json!({ "criteria.unloading": 7.0 });
+    let e = SweepSpec::from_json(&v.to_string()).unwrap_err();
+    assert_key(&e, "model.overrides", &["criteria.unloading"]);
+}
+
+#[test]
+fn a_model_file_is_resolved_by_the_caller() {
+    let mut v: Value = serde_json::from_str(SPEC_EXAMPLE).unwrap();
+    v["model"] = json!({ "file": "my_model.json", "track": "rigid" });
+    let file = SweepFile::from_json(&v.to_string()).unwrap();
+    assert_eq!(file.model_file(), Some("my_model.json"));
+    let e = SweepSpec::from_file(file.clone(), None).unwrap_err();
+    assert_key(&e, "model.file", &["my_model.json", "not read"]);
+    let spec = SweepSpec::from_file(file, Some(Model::default_model())).unwrap();
+    assert_eq!(spec.model.track.kind, TrackKind::Rigid);
+
+    v["model"] = json!({ "file": "my_model.json", "vehicle": "crh380a" });
+    let e = SweepSpec::from_file(
+        SweepFile::from_json(&v.to_string()).unwrap(),
+        Some(Model::default_model()),
+    )
+    .unwrap_err();
+    assert_key(
+        &e,
+        "model.vehicle",
+        &["not allowed together with model.file"],
+    );
+}
+
+#[test]
+fn criteria_lists_are_put_in_canonical_order() {
+    let spec = SweepSpec::from_json(
+        &SPEC_EXAMPLE.replace("\"all\"", "[\"derailment\", \"unloading\", \"nadal\"]"),
+    )
+    .unwrap();
+    assert_eq!(spec.criteria, vec!["nadal", "unloading", "derailment"]);
+}
+
+#[test]
+fn configuration_hash_covers_what_changes_results_only() {
+    let a = SweepSpec::from_json(&sweep_json(0.1)).unwrap();
+    let b = SweepSpec::from_json(&sweep_json(0.1)).unwrap();
+    assert_eq!(a.config_hash(), b.config_hash());
+    assert!(a.config_hash().starts_with("fnv1a64:") && a.config_hash().len() == 24);
+    let mut renamed = a.clone();
+    renamed.name = "other".into();
+    renamed.description = "changed".into();
+    assert_eq!(renamed.config_hash(), a.config_hash());
+    let c = SweepSpec::from_json(&sweep_json(0.2)).unwrap();
+    assert_ne!(c.config_hash(), a.config_hash());
+    let mut d = a.clone();
+    d.model.criteria.unloading = 0.85;
+    assert_ne!(d.config_hash(), a.config_hash());
+}
+
+#[test]
+fn every_sweep_file_of_the_repository_is_valid() {
+    let crate_dir = std::fs::canonicalize(env!("CARGO_MANIFEST_DIR")).unwrap();
+    let dir = crate_dir.join("../../sweeps");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        if path.extension().is_some_and(|e| e == "json") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let spec =
+                SweepSpec::from_json(&text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            let stem = path.file_stem().unwrap().to_string_lossy();
+            assert_eq!(
+                spec.name,
+                stem,
+                "{}: the name is the results folder",
+                path.display()
+            );
+            n += 1;
+        }
+    }
+    assert!(n >= 4, "sweep files found: {n}");
+}
