@@ -23,6 +23,39 @@ pub enum Command {
     Model(ModelCmd),
     /// Measure performance (real-time factor on one thread), printed as JSON.
     Bench(BenchArgs),
+    /// Map the critical wind speeds over a (V_T, α_w) grid (resumes from its journal).
+    Sweep(SweepArgs),
+    /// Rank the criteria of a finished sweep by conservativeness.
+    Compare(CompareArgs),
+}
+
+/// `xwind sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Sweep definition file (JSON; see sweeps/README.md).
+    pub file: PathBuf,
+    /// Worker threads (default: one per CPU).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Start over: move an existing journal aside instead of resuming it.
+    #[arg(long)]
+    pub fresh: bool,
+    /// Results directory (default: results/<name>).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Do not draw the figures at the end.
+    #[arg(long)]
+    pub no_plot: bool,
+    /// No progress bars (for logs and scripts).
+    #[arg(long)]
+    pub quiet: bool,
+}
+
+/// `xwind compare`.
+#[derive(Debug, Args)]
+pub struct CompareArgs {
+    /// Results directory of a sweep (holding boundaries.json).
+    pub dir: PathBuf,
 }
 
 /// Track kind on the command line.

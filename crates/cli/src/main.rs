@@ -5,9 +5,12 @@
 
 mod args;
 mod bench;
+mod compare_cmd;
 mod model_io;
 mod output;
+mod plot_cmd;
 mod simulate_cmd;
+mod sweep_cmd;
 
 use std::process::ExitCode;
 
@@ -56,5 +59,7 @@ fn run(cli: args::Cli) -> anyhow::Result<()> {
         args::Command::Simulate(a) => simulate_cmd::run(a),
         args::Command::Model(args::ModelCmd::Show(a)) => model_io::show(a),
         args::Command::Bench(a) => bench::run(a),
+        args::Command::Sweep(a) => sweep_cmd::run(a),
+        args::Command::Compare(a) => compare_cmd::run(a),
     }
 }

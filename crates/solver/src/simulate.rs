@@ -135,17 +135,16 @@ fn history_columns() -> Vec<String> {
     c
 }
 
-/// Run one crosswind simulation (SPEC §3.5): static equilibrium, then Zhai's method until the end
-/// time, derailment (unless told to continue) or divergence.
-pub fn simulate(
+/// Validate the inputs and build the system, checking the time step against the model's explicit
+/// stability limit.
+fn prepare(
     model: &Model,
     scenario: &Scenario,
     options: &Options,
-) -> Result<Outcome, InputError> {
-    let clock = Instant::now();
+) -> Result<CoupledSystem, InputError> {
     scenario.validate()?;
     options.validate()?;
-    let mut sys = build_system(model, scenario)?;
+    let sys = build_system(model, scenario)?;
     let limit = stability_limit(&sys, model);
     if options.dt_s > limit {
         return Err(InputError::new(
@@ -156,6 +155,24 @@ pub fn simulate(
             ),
         ));
     }
+    Ok(sys)
+}
+
+/// Check a model, scenario and options without running: everything [`simulate`] checks before
+/// its first step. Sweeps call it for every grid speed before any run (SPEC §10).
+pub fn preflight(model: &Model, scenario: &Scenario, options: &Options) -> Result<(), InputError> {
+    prepare(model, scenario, options).map(|_| ())
+}
+
+/// Run one crosswind simulation (SPEC §3.5): static equilibrium, then Zhai's method until the end
+/// time, derailment (unless told to continue) or divergence.
+pub fn simulate(
+    model: &Model,
+    scenario: &Scenario,
+    options: &Options,
+) -> Result<Outcome, InputError> {
+    let clock = Instant::now();
+    let mut sys = prepare(model, scenario, options)?;
     let eq = static_equilibrium(&mut sys, 0.0)
         .map_err(|e| InputError::new("model", format!("no static equilibrium: {e}")))?;
     let p0_flat = eq.wheel_loads;

@@ -1,0 +1,202 @@
+//! `xwind sweep`: read and validate the sweep file, check every grid speed against the model before
+//! any run, then run (or resume) the sweep with progress bars and draw the figures.
+
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Duration;
+
+use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
+use xwind_solver::{Options, Scenario};
+use xwind_sweep::{
+    run_sweep, GridPoint, Observer, PointBoundaries, Progress, RunOptions, RunRecord,
+    SolverSimulator, SweepError, SweepFile, SweepReport, SweepSpec,
+};
+
+use crate::args::SweepArgs;
+use crate::model_io::load_model;
+use crate::BadInput;
+
+/// Read a sweep file and resolve its model (a model file is read relative to the sweep file).
+pub fn load_spec(path: &Path) -> anyhow::Result<SweepSpec> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| BadInput(format!("cannot read sweep file {}: {e}", path.display())))?;
+    let file =
+        SweepFile::from_json(&text).map_err(|e| BadInput(format!("{}: {e}", path.display())))?;
+    let base = match file.model_file() {
+        Some(m) => {
+            let p = path.parent().unwrap_or(Path::new(".")).join(m);
+            Some(load_model(Some(&p))?)
+        }
+        None => None,
+    };
+    SweepSpec::from_file(file, base)
+        .map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
+}
+
+/// Check the model against every grid speed before any run (time-step stability, profiles, …).
+fn preflight(spec: &SweepSpec, path: &Path) -> anyhow::Result<()> {
+    let options = Options {
+        dt_s: spec.simulation.dt_s,
+        history_interval_s: None,
+        stop_at_derailment: true,
+    };
+    for &v in &spec.grid.vehicle_speed_kmh {
+        let sc = Scenario {
+            vehicle_speed_kmh: v,
+            wind_speed_ms: 0.0,
+            attack_angle_deg: 90.0,
+            wind_entry_s: spec.simulation.wind_entry_s,
+            duration_s: spec.simulation.duration_s,
+        };
+        xwind_solver::preflight(&spec.model, &sc, &options).map_err(|e| {
+            BadInput(format!(
+                "{}: at vehicle_speed_kmh {v}: simulation.{e}",
+                path.display()
+            ))
+        })?;
+    }
+    Ok(())
+}
+
+/// Progress bars: grid points (with ETA) and a simulation counter.
+struct Bars {
+    points: ProgressBar,
+    sims: ProgressBar,
+    last: Mutex<Option<String>>,
+}
+
+impl Bars {
+    fn new(total: usize, quiet: bool) -> Bars {
+        let multi = MultiProgress::with_draw_target(if quiet {
+            ProgressDrawTarget::hidden()
+        } else {
+            ProgressDrawTarget::stderr()
+        });
+        let points = multi.add(ProgressBar::new(total as u64));
+        points.set_style(
+            ProgressStyle::with_template(
+                "grid points  {bar:30} {pos}/{len}  elapsed {elapsed}  eta {eta}",
+            )
+            .expect("valid template"),
+        );
+        let sims = multi.add(ProgressBar::new_spinner());
+        sims.set_style(
+            ProgressStyle::with_template("simulations  {pos} {msg}").expect("valid template"),
+        );
+        sims.enable_steady_tick(Duration::from_millis(500));
+        Bars {
+            points,
+            sims,
+            last: Mutex::new(None),
+        }
+    }
+}
+
+impl Observer for Bars {
+    fn started(&self, _p: Progress, journal_records: usize) {
+        if journal_records > 0 {
+            self.sims
+                .set_message(format!("(resuming: {journal_records} runs in the journal)"));
+        }
+    }
+
+    fn simulation_finished(
+        &self,
+        point: &GridPoint,
+        wind: f64,
+        _r: &RunRecord,
+        reused: bool,
+        p: Progress,
+    ) {
+        self.sims
+            .set_position((p.simulations_run + p.simulations_reused) as u64);
+        if !reused {
+            let msg = format!(
+                "last: V_T {} km/h, α_w {}°, U {wind:.2} m/s",
+                point.vehicle_speed_kmh, point.attack_angle_deg
+            );
+            *self.last.lock().unwrap_or_else(|e| e.into_inner()) = Some(msg.clone());
+            self.sims.set_message(msg);
+        }
+    }
+
+    fn point_finished(&self, _point: &GridPoint, _r: &PointBoundaries, p: Progress) {
+        self.points.set_position(p.points_done as u64);
+    }
+}
+
+fn fmt_ms(v: Option<f64>) -> String {
+    v.map_or_else(|| "—".to_string(), |x| format!("{x:.1}"))
+}
+
+fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
+    let b = &r.boundaries;
+    println!(
+        "sweep '{}': {} grid points, {} simulations run, {} reused from the journal",
+        spec.name,
+        b.points.len(),
+        r.simulations_run,
+        r.simulations_reused
+    );
+    println!(
+        "  {:>8} {:>8} {:>8} {:>8} {:>6}",
+        "V_T km/h", "α_w °", "B_W m/s", "B_D m/s", "runs"
+    );
+    for p in &b.points {
+        println!(
+            "  {:>8} {:>8} {:>8} {:>8} {:>6}",
+            p.vehicle_speed_kmh,
+            p.attack_angle_deg,
+            fmt_ms(p.b_w_ms),
+            fmt_ms(p.b_d_ms),
+            p.runs
+        );
+    }
+    println!(
+        "  simulations per grid point: mean {:.1}, max {}",
+        b.totals.simulations_per_point_mean, b.totals.simulations_per_point_max
+    );
+    if r.manifest.aero_estimate {
+        println!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");
+    }
+    println!("  wrote {}", out.display());
+}
+
+/// Run `xwind sweep`.
+pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    let spec = load_spec(&a.file)?;
+    preflight(&spec, &a.file)?;
+    let out: PathBuf = a
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("results").join(&spec.name));
+    let sim = SolverSimulator::new(
+        spec.model.clone(),
+        spec.simulation.clone(),
+        xwind_solver::simulate,
+    );
+    let bars = Bars::new(spec.points().len(), a.quiet);
+    let options = RunOptions {
+        out_dir: out.clone(),
+        jobs: a.jobs,
+        fresh: a.fresh,
+        cancel: None,
+    };
+    let report = match run_sweep(&spec, &sim, &options, &bars) {
+        Ok(r) => r,
+        Err(e @ (SweepError::Spec(_) | SweepError::JournalMismatch { .. })) => {
+            return Err(BadInput(e.to_string()).into())
+        }
+        Err(e) => return Err(e.into()),
+    };
+    bars.points.finish_and_clear();
+    bars.sims.finish_and_clear();
+    for w in &report.warnings {
+        eprintln!("xwind: warning: {w}");
+    }
+    print_report(&spec, &report, &out);
+    if !a.no_plot {
+        crate::plot_cmd::draw(&out)?;
+    }
+    Ok(())
+}
