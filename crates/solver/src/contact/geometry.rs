@@ -24,14 +24,20 @@
 //! local minima of a near-conformal profile pair (LMA on CHN60). Counting every local minimum as a
 //! contact would make the total force jump whenever a shallow ripple appears or vanishes.
 //!
-//! NOTE (search): every step, the gap is sampled along the wheel profile at `scan_step` (2 mm) over
-//! the part of the wheel above the rail head; each zone's lowest sample (ranked by the gap scaled
-//! to the normal direction, which stays a wide valley on a steep flank) starts a safeguarded Newton
-//! descent on the exact vertical gap; a zone whose best sample is more than 1 mm from the rail is
-//! not refined (it cannot carry load). A precomputed table of minima over (lateral shift, roll) was tried and
-//! rejected: on the near-conformal LMA/CHN60 throat the zone minimum jumps between local minima a
-//! few mm apart whose depths differ by up to ~0.1 mm, which a table start misses. A test checks
-//! the coarse search against a 0.05 mm scan over random poses with yaw and rail motion.
+//! NOTE (search): every step, the gap is sampled along the wheel profile at 2 mm over the part of
+//! the wheel above the rail head. Each zone's lowest sample — ranked both by the vertical gap and by
+//! the gap scaled to the normal direction, which stays a wide valley on a steep flank — starts an
+//! Illinois search for the root of the analytic dg/dy_w, bracketed by the neighbouring samples
+//! (subdivided when a second shallow extremum hides the sign change). A zone whose best sample is
+//! more than 1 mm from the rail is not refined (it cannot carry load). A precomputed table of
+//! minima over (lateral shift, roll) was tried and rejected: on the near-conformal LMA/CHN60 throat
+//! the zone minimum jumps between local minima a few mm apart whose depths differ by up to ~0.1 mm,
+//! which a table start misses. A test checks the coarse search against a 0.05 mm scan over random
+//! poses with yaw and rail motion.
+//!
+//! Limitation: where two minima of one zone compete (conformal throat contact), the penetration is
+//! continuous but the contact point and angle jump when the deeper one changes; the lateral force
+//! then jumps by a few kN and excites the wheelset's contact modes briefly.
 
 use crate::profiles::{RailProfile, WheelProfile};
 use crate::track::RailMotion;
@@ -380,9 +386,9 @@ impl ContactGeometry {
                 // Settle from the sample nearest in the normal direction (a steep flank's narrow
                 // valley) and, if it is another sample, from the vertically nearest one; keep the
                 // deeper minimum.
-                let a = self.settle(c, zone, best, zlo, zhi, lo, hi);
+                let a = self.settle(c, zone, best, step, zlo, zhi, lo, hi);
                 if fast && (best_v - best).abs() > 0.5 * step {
-                    let b = self.settle(c, zone, best_v, zlo, zhi, lo, hi);
+                    let b = self.settle(c, zone, best_v, step, zlo, zhi, lo, hi);
                     match (a, b) {
                         (Some(p), Some(q)) => Some(if q.gap < p.gap { q } else { p }),
                         (p, q) => p.or(q),
@@ -395,8 +401,36 @@ impl ContactGeometry {
         out
     }
 
-    /// Safeguarded Newton descent to a zone minimum from `x0` within [zlo, zhi] (a step that does
-    /// not lower the gap is halved); None when the minimum is the zone's edge toward the other
+    /// Gap and its derivative dg/dy_w at wheel coordinate `yw` (exact path).
+    ///
+    /// NOTE: with θ = asin(x) − γ, x = −r'·sψcφ/√(A²+B²), dθ/dy_w = −r''·k_θ/√(1−x²), and from the
+    /// trace-line point
+    ///   dp_y = cψcφ + r'·(−cθ·sφcψ + sθ·sψ) + r·θ'·(sθ·sφcψ + cθ·sψ),
+    ///   dp_z = sφ + r'·cθ·cφ − r·θ'·sθ·cφ;
+    /// in the rail frame dy_l = dp_y + θ_r·dp_z, dz_l = dp_z − θ_r·dp_y, and g' = z_r'(y_l)·dy_l − dz_l.
+    #[inline]
+    fn gap_slope(&self, c: &PoseCtx, yw: f64) -> (f64, f64, Trace, f64) {
+        let t = self.trace(c, yw);
+        let m = &c.rail;
+        let yl = t.p[1] - m.y + m.roll * (t.p[2] - m.z - c.tc.1);
+        let zl = t.p[2] - m.z - m.roll * (t.p[1] - m.y - c.tc.0);
+        let rp = self.rail.table.eval(yl);
+        let x = (-t.slope * c.k_theta).clamp(-0.999, 0.999);
+        let dth = -t.ddz * c.k_theta / (1.0 - x * x).sqrt();
+        let th = x.asin() - c.gamma;
+        let (sth, cth) = th.sin_cos();
+        let dpy = c.cpsi * c.cphi
+            + t.slope * (-cth * c.sphi * c.cpsi + sth * c.spsi)
+            + t.r * dth * (sth * c.sphi * c.cpsi + cth * c.spsi);
+        let dpz = c.sphi + t.slope * cth * c.cphi - t.r * dth * sth * c.cphi;
+        let dyl = dpy + m.roll * dpz;
+        let dzl = dpz - m.roll * dpy;
+        (rp.z - zl, rp.dz * dyl - dzl, t, yl)
+    }
+
+    /// The zone minimum near sample `x0` (scan step `step`): the root of g' bracketed by the
+    /// neighbouring samples, by the Illinois method on the exact derivative; a bracket without a
+    /// sign change gives its lower end. None when the minimum is the zone's edge toward the other
     /// zone (not a contact of this zone).
     #[allow(clippy::too_many_arguments)]
     fn settle(
@@ -404,46 +438,84 @@ impl ContactGeometry {
         c: &PoseCtx,
         zone: usize,
         x0: f64,
+        step: f64,
         zlo: f64,
         zhi: f64,
         lo: f64,
         hi: f64,
     ) -> Option<GapPoint> {
-        let h = 1.0e-5;
-        let mut x = x0.clamp(zlo, zhi);
-        let mut g0 = self.gap_at(c, x).0;
-        for _ in 0..12 {
-            let gm = self.gap_at(c, (x - h).max(lo)).0;
-            let gp = self.gap_at(c, (x + h).min(hi)).0;
-            let d1 = (gp - gm) / (2.0 * h);
-            let d2 = (gp - 2.0 * g0 + gm) / (h * h);
-            let mut dx = if d2 > 0.0 {
-                (-d1 / d2).clamp(-1e-3, 1e-3)
-            } else {
-                -0.5e-3 * d1.signum()
-            };
-            let mut moved = false;
-            for _ in 0..6 {
-                let xn = (x + dx).clamp(zlo, zhi);
-                let gn = self.gap_at(c, xn).0;
-                if gn <= g0 {
-                    moved = (xn - x).abs() > 1e-9;
-                    x = xn;
-                    g0 = gn;
-                    break;
+        let (lo_b, hi_b) = ((x0 - step).max(zlo), (x0 + step).min(zhi));
+        let mid = x0.clamp(lo_b, hi_b);
+        let ev = |x: f64| self.gap_slope(c, x);
+        let (pa, pm, pb) = (ev(lo_b), ev(mid), ev(hi_b));
+        let mut best = [(lo_b, pa), (mid, pm), (hi_b, pb)]
+            .into_iter()
+            .min_by(|u, v| u.1 .0.total_cmp(&v.1 .0))
+            .map(|(x, p)| (x, p.0, p.2, p.3))
+            .expect("three samples");
+        // A sign change of g' from − to + brackets the minimum: left half first, then right; if
+        // neither half has one (a second shallow extremum inside, as in the conformal LMA throat),
+        // the interval is subdivided and the lowest bracketing sub-interval taken.
+        let mut bracket = if pa.1 < 0.0 && pm.1 > 0.0 {
+            Some((lo_b, pa.1, mid, pm.1))
+        } else if pm.1 < 0.0 && pb.1 > 0.0 {
+            Some((mid, pm.1, hi_b, pb.1))
+        } else {
+            None
+        };
+        if bracket.is_none() && hi_b > lo_b {
+            const SUB: usize = 8;
+            let h = (hi_b - lo_b) / SUB as f64;
+            let mut prev = (lo_b, pa);
+            let mut lowest = f64::INFINITY;
+            for k in 1..=SUB {
+                let x = lo_b + h * k as f64;
+                let p = if k == SUB { pb } else { ev(x) };
+                if p.0 < best.1 {
+                    best = (x, p.0, p.2, p.3);
                 }
-                dx *= 0.5;
-            }
-            if !moved || dx.abs() < 1e-8 {
-                break;
+                let (x0, p0) = prev;
+                if p0.1 < 0.0 && p.1 > 0.0 && p0.0.min(p.0) < lowest {
+                    lowest = p0.0.min(p.0);
+                    bracket = Some((x0, p0.1, x, p.1));
+                }
+                prev = (x, p);
             }
         }
+        if let Some((mut a, mut da, mut b, mut db)) = bracket {
+            let mut side = 0i8;
+            for _ in 0..40 {
+                let x = (b - db * (b - a) / (db - da)).clamp(a, b);
+                let (g, d, t, yl) = ev(x);
+                if g < best.1 {
+                    best = (x, g, t, yl);
+                }
+                if (b - a) < 1e-9 || d.abs() < 1e-13 {
+                    break;
+                }
+                if d > 0.0 {
+                    b = x;
+                    db = d;
+                    if side == 1 {
+                        da *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    a = x;
+                    da = d;
+                    if side == -1 {
+                        db *= 0.5;
+                    }
+                    side = -1;
+                }
+            }
+        }
+        let (x, g, t, yl) = best;
         let edge = self.zone_split;
         let at_inner_edge = (x - edge).abs() < 1e-9 && edge > lo && edge < hi;
         if at_inner_edge {
             return None;
         }
-        let (g, t, yl) = self.gap_at(c, x);
         Some(self.point(c, zone, x, g, t, yl))
     }
 
@@ -537,5 +609,72 @@ impl ContactGeometry {
         let m = &c.rail;
         let crown_z = m.z + m.roll * (self.crown_y - c.tc.0);
         crown_z - t.p[2]
+    }
+}
+
+#[cfg(test)]
+mod tests_support {
+    use super::*;
+    use crate::model::Model;
+    use crate::profiles::{rail_profile, wheel_profile};
+
+    pub fn lma() -> ContactGeometry {
+        let m = Model::default_model();
+        ContactGeometry::new(
+            wheel_profile(&m.contact.wheel_profile).unwrap(),
+            rail_profile(&m.contact.rail_profile, 1.435, 0.014, 0.025, 0.09453).unwrap(),
+            0.43,
+            0.7465,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::tests_support::lma;
+    use super::*;
+
+    #[test]
+    fn analytic_gap_slope_matches_finite_differences() {
+        let g = lma();
+        let poses = [
+            (
+                WheelsetPose {
+                    y: 0.008,
+                    z: 0.0,
+                    roll: 0.004,
+                    yaw: 0.003,
+                },
+                RailMotion {
+                    y: 0.0005,
+                    z: 0.0003,
+                    roll: 0.002,
+                    ..RailMotion::default()
+                },
+            ),
+            (
+                WheelsetPose {
+                    y: -0.002,
+                    z: 0.0,
+                    roll: -0.01,
+                    yaw: -0.006,
+                },
+                RailMotion::default(),
+            ),
+        ];
+        for (pose, rail) in poses {
+            let c = g.ctx(&pose, &rail);
+            let mut yw = -0.05;
+            while yw < 0.05 {
+                let (_, d, _, _) = g.gap_slope(&c, yw);
+                let h = 1e-7;
+                let fd = (g.gap_at(&c, yw + h).0 - g.gap_at(&c, yw - h).0) / (2.0 * h);
+                assert!(
+                    (d - fd).abs() < 1e-5 * (1.0 + fd.abs()),
+                    "yw {yw}: analytic {d} vs fd {fd}"
+                );
+                yw += 0.0013;
+            }
+        }
     }
 }

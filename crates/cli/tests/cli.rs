@@ -1,0 +1,259 @@
+//! The real binary on tiny inputs (SPEC §7, §10): the JSON contract of `simulate`, bad input
+//! giving one line and exit code 2, and `sweep` resuming after a kill with results byte-identical
+//! to an uninterrupted run whatever the thread count.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn xwind() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_xwind"))
+}
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn tempdir(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("xwind-cli-test-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+#[test]
+fn simulate_json_prints_the_spec_object() {
+    let out = xwind()
+        .args([
+            "simulate",
+            "--speed-kmh",
+            "300",
+            "--wind-ms",
+            "20",
+            "--angle-deg",
+            "90",
+            "--track",
+            "rigid",
+            "--duration-s",
+            "0.3",
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value =
+        serde_json::from_slice(&out.stdout).expect("one JSON object on stdout");
+    for key in [
+        "scenario",
+        "static",
+        "criteria",
+        "derailment",
+        "peaks",
+        "run",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["static"]["wheel_load_n"].as_array().unwrap().len(), 8);
+    let crit = v["criteria"].as_object().unwrap();
+    for key in xwind_solver::CRITERIA {
+        let c = &crit[key];
+        assert!(
+            c.get("limit").is_some()
+                && c.get("exceeded").is_some()
+                && c.get("at_s").is_some()
+                && c.get("where").is_some(),
+            "{key}: {c}"
+        );
+    }
+    assert!(
+        crit["contact_position"].get("min").is_some()
+            && crit["contact_position"].get("max").is_some()
+    );
+    assert!(v["derailment"].get("derailed").is_some() && v["derailment"].get("mode").is_some());
+    for key in [
+        "carbody_roll_deg",
+        "carbody_lateral_mm",
+        "max_normal_force_n",
+    ] {
+        assert!(v["peaks"][key].as_f64().is_some(), "{key}");
+    }
+    assert!(v["run"]["real_time_factor"].as_f64().unwrap() > 0.0);
+    assert!(!String::from_utf8_lossy(&out.stdout).contains("NaN"));
+}
+
+#[test]
+fn simulate_out_writes_history_and_summary_without_nan() {
+    let dir = tempdir("out");
+    let out = xwind()
+        .args([
+            "simulate",
+            "--wind-ms",
+            "25",
+            "--track",
+            "rigid",
+            "--duration-s",
+            "0.4",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let csv = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    let header = csv.lines().next().unwrap();
+    assert!(
+        header.starts_with("time_s,carbody_y_mm,")
+            && header.contains("w1L_P_kN")
+            && header.contains("aero_Fy_kN")
+    );
+    assert!(csv.lines().count() > 500);
+    assert!(!csv.contains("NaN") && !csv.contains("inf"));
+    let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    serde_json::from_str::<serde_json::Value>(&summary).unwrap();
+}
+
+fn bad(args: &[&str]) -> String {
+    let out = xwind().args(args).output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(2),
+        "exit code for {args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let err = String::from_utf8_lossy(&out.stderr).to_string();
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err:?}");
+    err
+}
+
+#[test]
+fn bad_input_gives_one_line_and_exit_code_two() {
+    let e = bad(&["simulate", "--wind-ms", "abc"]);
+    assert!(e.contains("abc") && e.contains("--wind-ms"), "{e}");
+    let dir = tempdir("bad");
+    let model = |name: &str, edit: &dyn Fn(&mut serde_json::Value)| {
+        let mut v: serde_json::Value =
+            serde_json::to_value(xwind_solver::Model::default_model().to_file()).unwrap();
+        edit(&mut v);
+        let p = dir.join(name);
+        std::fs::write(&p, v.to_string()).unwrap();
+        p
+    };
+    let neg = model("neg.json", &|v| {
+        v["vehicle"]["carbody"]["mass_kg"] = serde_json::json!(-1.0)
+    });
+    let e = bad(&["simulate", "--model", neg.to_str().unwrap()]);
+    assert!(
+        e.contains("neg.json") && e.contains("vehicle.carbody.mass_kg") && e.contains("> 0"),
+        "{e}"
+    );
+    let unknown = model("unknown.json", &|v| {
+        v["vehicle"]["carbody"]["colour"] = serde_json::json!("red")
+    });
+    let e = bad(&["simulate", "--model", unknown.to_str().unwrap()]);
+    assert!(e.contains("unknown.json") && e.contains("colour"), "{e}");
+    let nan = dir.join("nan.json");
+    let text = serde_json::to_string(&xwind_solver::Model::default_model().to_file()).unwrap();
+    std::fs::write(&nan, text.replacen("40840.0", "NaN", 1)).unwrap();
+    let e = bad(&["simulate", "--model", nan.to_str().unwrap()]);
+    assert!(e.contains("nan.json"), "{e}");
+    let e = bad(&["simulate", "--track", "rigid", "--dt-s", "0.005"]);
+    assert!(e.contains("dt_s") && e.contains("stability"), "{e}");
+    let e = bad(&["simulate", "--speed-kmh=-3"]);
+    assert!(e.contains("vehicle_speed_kmh"), "{e}");
+    let sweep = dir.join("s.json");
+    std::fs::write(&sweep, r#"{"name":"s","model":{"track":"rigid"},"grid":{"vehicle_speed_kmh":[],"attack_angle_deg":[90]},"wind_speed_ms":{"min":0,"max":40}}"#).unwrap();
+    let e = bad(&["sweep", sweep.to_str().unwrap()]);
+    assert!(
+        e.contains("s.json") && e.contains("grid.vehicle_speed_kmh"),
+        "{e}"
+    );
+}
+
+fn journal_records(dir: &Path) -> usize {
+    std::fs::read_to_string(dir.join("journal.jsonl"))
+        .map(|t| t.lines().count().saturating_sub(1))
+        .unwrap_or(0)
+}
+
+#[test]
+fn sweep_resumes_after_a_kill_and_matches_an_uninterrupted_run_across_thread_counts() {
+    let quick = workspace().join("sweeps/quick.json");
+    let a = tempdir("sweep-a");
+    let status = xwind()
+        .args([
+            "sweep",
+            quick.to_str().unwrap(),
+            "--jobs",
+            "2",
+            "--quiet",
+            "--no-plot",
+            "--out",
+        ])
+        .arg(&a)
+        .stdout(Stdio::null())
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let full = std::fs::read(a.join("boundaries.json")).unwrap();
+
+    // One thread, killed part way through, then resumed by running the same command again.
+    let b = tempdir("sweep-b");
+    let mut child = xwind()
+        .args([
+            "sweep",
+            quick.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--quiet",
+            "--no-plot",
+            "--out",
+        ])
+        .arg(&b)
+        .stdout(Stdio::null())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while journal_records(&b) < 15 && start.elapsed() < Duration::from_secs(120) {
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    child.kill().unwrap();
+    child.wait().unwrap();
+    let before = journal_records(&b);
+    assert!(
+        before >= 15 && !b.join("boundaries.json").exists(),
+        "killed too late: {before} runs"
+    );
+    let out = xwind()
+        .args([
+            "sweep",
+            quick.to_str().unwrap(),
+            "--jobs",
+            "1",
+            "--quiet",
+            "--no-plot",
+            "--out",
+        ])
+        .arg(&b)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert!(stdout.contains("reused from the journal"), "{stdout}");
+    assert_eq!(
+        std::fs::read(b.join("boundaries.json")).unwrap(),
+        full,
+        "resumed 1-thread sweep differs from the 2-thread run"
+    );
+}
