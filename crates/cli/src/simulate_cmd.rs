@@ -25,6 +25,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         dt_s: a.dt_s,
         history_interval_s: a.out.as_ref().map(|_| a.history_interval_s),
         stop_at_derailment: !a.keep_running,
+        ..Options::default()
     };
     let outcome = simulate(&model, &scenario, &options).map_err(|e| BadInput(e.to_string()))?;
     if let Some(dir) = &a.out {

@@ -104,6 +104,9 @@ fn solve_vehicle(sys: &mut CoupledSystem, q: &mut [f64; N_DOF]) -> Result<f64, S
 /// Find the static equilibrium at time `t0` (the track's wheel positions at that time).
 pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibrium, String> {
     sys.creep_on = false;
+    let interval = sys.contact_scan_interval;
+    // Every evaluation scans (the finite-difference Jacobian needs a stateless contact).
+    sys.contact_scan_interval = 1;
     let n_track = sys.track.n_dof();
     let mut q = [0.0; N_DOF];
     let mut q_track = vec![0.0; n_track];
@@ -147,6 +150,7 @@ pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibriu
         }
     }
     sys.creep_on = true;
+    sys.contact_scan_interval = interval;
     let mut wheel_loads = [0.0; 8];
     for w in 0..4 {
         for s in 0..2 {

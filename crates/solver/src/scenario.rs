@@ -66,6 +66,14 @@ pub struct Options {
     pub history_interval_s: Option<f64>,
     /// Stop the run when the vehicle derails (default); `false` keeps it running, for plotting.
     pub stop_at_derailment: bool,
+    /// Full wheel–rail contact scan every this many steps; in between each contact point is
+    /// tracked from the previous step (1 = scan every step; default 4, see the contact geometry).
+    #[serde(default = "default_scan_every")]
+    pub contact_scan_every: u32,
+}
+
+fn default_scan_every() -> u32 {
+    4
 }
 
 impl Default for Options {
@@ -74,6 +82,7 @@ impl Default for Options {
             dt_s: 1e-4,
             history_interval_s: None,
             stop_at_derailment: true,
+            contact_scan_every: default_scan_every(),
         }
     }
 }
@@ -86,6 +95,12 @@ impl Options {
         c.range("dt_s", self.dt_s, 1e-7, 1e-2);
         if let Some(h) = self.history_interval_s {
             c.range("history_interval_s", h, 1e-6, 1.0);
+        }
+        if !(1..=50).contains(&self.contact_scan_every) {
+            c.fail(
+                "contact_scan_every",
+                format!("must be in 1..=50, got {}", self.contact_scan_every),
+            );
         }
         c.finish()
     }

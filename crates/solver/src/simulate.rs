@@ -173,6 +173,7 @@ pub fn simulate(
 ) -> Result<Outcome, InputError> {
     let clock = Instant::now();
     let mut sys = prepare(model, scenario, options)?;
+    sys.contact_scan_interval = u64::from(options.contact_scan_every);
     let eq = static_equilibrium(&mut sys, 0.0)
         .map_err(|e| InputError::new("model", format!("no static equilibrium: {e}")))?;
     let p0_flat = eq.wheel_loads;

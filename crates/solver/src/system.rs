@@ -58,6 +58,7 @@ pub fn wheelset_contact(
     v5: &[f64],
     speed: f64,
     creep: bool,
+    scan: bool,
     rail: &[RailMotion; 2],
     contacts: &mut [WheelContact; 2],
     loads: &mut [RailLoad; 2],
@@ -88,7 +89,7 @@ pub fn wheelset_contact(
             rail[1]
         };
         let c = &mut contacts[side];
-        contact.evaluate(&m, &rm, speed, creep, c);
+        contact.evaluate(&m, &rm, speed, creep, scan, c);
         // Back to the actual frame.
         let f = [c.force[0], s * c.force[1], c.force[2]];
         let mo = [s * c.moment[0], c.moment[1], s * c.moment[2]];
@@ -105,6 +106,9 @@ pub fn wheelset_contact(
     }
     gen
 }
+
+/// Default: full contact scan every this many evaluations (tracking in between).
+pub const CONTACT_SCAN_INTERVAL: u64 = 4;
 
 /// The assembled system with its work buffers.
 #[derive(Debug)]
@@ -125,6 +129,10 @@ pub struct CoupledSystem {
     pub speed: f64,
     /// Whether creep forces act (false in the static solve).
     pub creep_on: bool,
+    /// Full contact scan every this many evaluations (tracked in between); 1 = always scan.
+    pub contact_scan_interval: u64,
+    /// Evaluations so far (for the scan interval).
+    evals: u64,
     /// Work buffer: vehicle generalized forces.
     force: [f64; N_DOF],
     /// Last evaluation: rail motion under each wheel (actual frame).
@@ -157,6 +165,8 @@ impl CoupledSystem {
             wind_entry_s,
             speed,
             creep_on: true,
+            contact_scan_interval: CONTACT_SCAN_INTERVAL,
+            evals: 0,
             force: [0.0; N_DOF],
             rail_motion: [[RailMotion::default(); 2]; 4],
             rail_loads: [[RailLoad::default(); 2]; 4],
@@ -179,6 +189,8 @@ impl CoupledSystem {
     /// the wheelset generalized forces to `force` and stores the rail loads.
     fn contact_forces(&mut self, q: &[f64], v: &[f64], force: &mut [f64; N_DOF]) {
         let speed = self.speed;
+        let scan = self.contact_scan_interval <= 1 || self.evals % self.contact_scan_interval == 0;
+        self.evals += 1;
         for w in 0..4 {
             let b = wheelset_body(w);
             let r = 5 * b..5 * b + 5;
@@ -188,6 +200,7 @@ impl CoupledSystem {
                 &v[r.clone()],
                 speed,
                 self.creep_on,
+                scan,
                 &self.rail_motion[w],
                 &mut self.contacts[w],
                 &mut self.rail_loads[w],

@@ -39,6 +39,7 @@ impl Dynamics for FreeWheelset {
             v,
             self.speed,
             true,
+            true,
             &rail,
             &mut self.contacts,
             &mut loads,

@@ -207,3 +207,27 @@ fn the_same_run_twice_gives_identical_results() {
         serde_json::to_string(&b).unwrap()
     );
 }
+
+#[test]
+fn tracking_the_contact_between_scans_matches_scanning_every_step() {
+    // The contact is scanned every few steps and tracked in between (for speed); every criterion
+    // must agree with a scan at every step within 0.5 %.
+    let sc = scenario(20.0, 90.0, 0.6);
+    let (a, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
+    let every = Options {
+        contact_scan_every: 1,
+        ..Options::default()
+    };
+    let (b, _) = run(TrackKind::Rigid, sc, every);
+    for (key, ca) in &a.criteria {
+        let cb = &b.criteria[key];
+        for (x, y) in [(ca.value, cb.value), (ca.min, cb.min), (ca.max, cb.max)] {
+            if let (Some(x), Some(y)) = (x, y) {
+                assert!(
+                    (x - y).abs() <= (0.005 * x.abs()).max(1e-6),
+                    "{key}: tracked {x} vs scanned {y}"
+                );
+            }
+        }
+    }
+}

@@ -45,6 +45,7 @@ impl SolverSimulator {
             dt_s: simulation.dt_s,
             history_interval_s: None,
             stop_at_derailment: true,
+            ..Options::default()
         };
         SolverSimulator {
             model,

@@ -118,6 +118,9 @@ pub struct ContactGeometry {
 /// Scan step along the wheel profile, m.
 const SCAN_STEP: f64 = 2.0e-3;
 
+/// Half width of the bracket around the previous minimum when tracking between scans, m.
+const TRACK_BRACKET: f64 = 0.5e-3;
+
 /// A zone whose lowest sample is further than this from the rail is not refined (no force), m.
 const SETTLE_GAP: f64 = 1.0e-3;
 
@@ -565,6 +568,46 @@ impl ContactGeometry {
         for p in self.scan(&c, self.scan_step).into_iter().flatten() {
             out[n] = p;
             n += 1;
+        }
+        if n == 2 && out[1].gap < out[0].gap {
+            out.swap(0, 1);
+        }
+        n
+    }
+
+    /// The contact candidates tracked from the previous step's points `prev` without a new scan:
+    /// each zone's minimum is re-found within ±0.5 mm of where it was (a zone then far from the
+    /// rail is only re-evaluated at its old point). Used between full scans (every few steps):
+    /// between scans a zone's minimum moves by micrometres, and a basin switch in a conformal zone
+    /// or a far zone closing in is picked up by the next scan, within a fraction of a millisecond.
+    pub fn track_minima(
+        &self,
+        pose: &WheelsetPose,
+        rail: &RailMotion,
+        prev: &[GapPoint],
+        out: &mut [GapPoint; MAX_POINTS],
+    ) -> usize {
+        let c = self.ctx(pose, rail);
+        let Some((lo, hi)) = self.scan_range(&c) else {
+            return 0;
+        };
+        let mut n = 0;
+        for p in prev {
+            let (zlo, zhi) = self.zone_bounds(p.zone, lo, hi);
+            if zhi <= zlo {
+                continue;
+            }
+            let found = if p.gap > SETTLE_GAP {
+                let x = p.wheel_y.clamp(zlo, zhi);
+                let (g, t, yl) = self.gap_at(&c, x);
+                Some(self.point(&c, p.zone, x, g, t, yl))
+            } else {
+                self.settle(&c, p.zone, p.wheel_y, TRACK_BRACKET, zlo, zhi, lo, hi)
+            };
+            if let Some(q) = found {
+                out[n] = q;
+                n += 1;
+            }
         }
         if n == 2 && out[1].gap < out[0].gap {
             out.swap(0, 1);

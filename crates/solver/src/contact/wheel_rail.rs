@@ -141,18 +141,30 @@ impl WheelRail {
     }
 
     /// Evaluate the contact of the wheel with motion `m` on a rail with motion `rail` at forward
-    /// speed `speed` (m/s). With `creep` false only normal forces act (static solve).
+    /// speed `speed` (m/s). With `creep` false only normal forces act (static solve). `out` holds
+    /// the previous evaluation: with `scan` false its points are tracked instead of scanning the
+    /// whole wheel again ([`ContactGeometry::track_minima`]).
     pub fn evaluate(
         &self,
         m: &WheelsetMotion,
         rail: &RailMotion,
         speed: f64,
         creep: bool,
+        scan: bool,
         out: &mut WheelContact,
     ) {
         let g = &self.geometry;
         let mut pts = [GapPoint::default(); MAX_POINTS];
-        let n = g.minima(&m.pose, rail, &mut pts);
+        let n = if scan || out.n_points == 0 {
+            g.minima(&m.pose, rail, &mut pts)
+        } else {
+            let mut prev = [GapPoint::default(); MAX_POINTS];
+            let np = out.n_points;
+            for (p, q) in prev.iter_mut().zip(&out.points[..np]) {
+                *p = q.geometry;
+            }
+            g.track_minima(&m.pose, rail, &prev[..np], &mut pts)
+        };
         *out = WheelContact {
             n_points: n,
             min_gap: f64::INFINITY,
