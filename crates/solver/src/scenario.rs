@@ -67,13 +67,14 @@ pub struct Options {
     /// Stop the run when the vehicle derails (default); `false` keeps it running, for plotting.
     pub stop_at_derailment: bool,
     /// Full wheel–rail contact scan every this many steps; in between each contact point is
-    /// tracked from the previous step (1 = scan every step; default 4, see the contact geometry).
+    /// tracked from the previous step (1 = scan every step; default 8: criteria within 0.4 % of a
+    /// scan at every step, see the contact geometry and `tests/vehicle_dynamics.rs`).
     #[serde(default = "default_scan_every")]
     pub contact_scan_every: u32,
 }
 
 fn default_scan_every() -> u32 {
-    4
+    8
 }
 
 impl Default for Options {

@@ -108,7 +108,7 @@ pub fn wheelset_contact(
 }
 
 /// Default: full contact scan every this many evaluations (tracking in between).
-pub const CONTACT_SCAN_INTERVAL: u64 = 4;
+pub const CONTACT_SCAN_INTERVAL: u64 = 8;
 
 /// The assembled system with its work buffers.
 #[derive(Debug)]

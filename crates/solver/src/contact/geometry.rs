@@ -110,6 +110,9 @@ pub struct ContactGeometry {
     /// Wheel samples (y_w, z, dz) at multiples of `scan_step`.
     wheel_samples: Vec<[f64; 3]>,
     wheel_samples_y0: f64,
+    /// Wheel profile at the rolling circle and at the flange tip (for the heights).
+    wheel_at_rolling_circle: crate::profiles::ProfilePoint,
+    wheel_at_tip: crate::profiles::ProfilePoint,
     /// Rail depth and cos of the surface angle on a fine uniform grid for the scan:
     /// (y0, 1/dy, [z, cos δ]).
     rail_fast: (f64, f64, Vec<[f64; 2]>),
@@ -124,14 +127,13 @@ const TRACK_BRACKET: f64 = 0.5e-3;
 /// A zone whose lowest sample is further than this from the rail is not refined (no force), m.
 const SETTLE_GAP: f64 = 1.0e-3;
 
-/// Per-evaluation constants of a pose.
+/// A wheelset pose on its rail prepared for the geometry queries (trigonometry done once).
 #[derive(Debug, Clone, Copy)]
-struct PoseCtx {
+pub struct PoseCtx {
     sphi: f64,
     cphi: f64,
     spsi: f64,
     cpsi: f64,
-    r_ab: f64,
     /// sψ·cφ/√(A²+B²): θ ≈ −r'·k − γ.
     k_theta: f64,
     gamma: f64,
@@ -148,6 +150,10 @@ struct Trace {
     r: f64,
     slope: f64,
     ddz: f64,
+    /// x = −r'·k_θ, sin θ and cos θ of the trace-line angle.
+    x: f64,
+    sth: f64,
+    cth: f64,
 }
 
 impl ContactGeometry {
@@ -176,6 +182,8 @@ impl ContactGeometry {
             }
             y -= 1e-5;
         }
+        let at_rolling_circle = wheel.table.eval(0.0);
+        let at_tip = wheel.table.eval(wheel.flange_tip_y_m);
         let mut g = ContactGeometry {
             wheel,
             rail,
@@ -185,6 +193,8 @@ impl ContactGeometry {
             crown_y,
             zone_split,
             scan_step: SCAN_STEP,
+            wheel_at_rolling_circle: at_rolling_circle,
+            wheel_at_tip: at_tip,
             wheel_samples: Vec::new(),
             wheel_samples_y0: 0.0,
             rail_fast: (0.0, 1.0, Vec::new()),
@@ -223,7 +233,8 @@ impl ContactGeometry {
         g
     }
 
-    fn ctx(&self, pose: &WheelsetPose, rail: &RailMotion) -> PoseCtx {
+    /// Prepare a pose for the queries below.
+    pub fn ctx(&self, pose: &WheelsetPose, rail: &RailMotion) -> PoseCtx {
         let (sphi, cphi) = pose.roll.sin_cos();
         let (spsi, cpsi) = pose.yaw.sin_cos();
         let a = sphi * spsi;
@@ -233,7 +244,6 @@ impl ContactGeometry {
             cphi,
             spsi,
             cpsi,
-            r_ab: (a * a + b * b).sqrt(),
             k_theta: spsi * cphi / (a * a + b * b).sqrt(),
             gamma: a.atan2(b),
             y: pose.y,
@@ -245,10 +255,14 @@ impl ContactGeometry {
 
     #[inline]
     fn trace(&self, c: &PoseCtx, yw: f64) -> Trace {
-        let wp = self.wheel.table.eval(yw);
+        self.trace_with(c, yw, self.wheel.table.eval(yw))
+    }
+
+    #[inline]
+    fn trace_with(&self, c: &PoseCtx, yw: f64, wp: crate::profiles::ProfilePoint) -> Trace {
         let r = self.r0 + wp.z;
         let s = self.s0 + yw;
-        let x = (-wp.dz * c.spsi * c.cphi / c.r_ab).clamp(-1.0, 1.0);
+        let x = (-wp.dz * c.k_theta).clamp(-1.0, 1.0);
         // asin(x) by its series: |x| ≤ |r'·ψ| stays small (≤ 0.1 even on a 70° flank at 2° yaw).
         let asin = if x.abs() < 0.1 {
             let x2 = x * x;
@@ -275,6 +289,9 @@ impl ContactGeometry {
             r,
             slope: wp.dz,
             ddz: wp.ddz,
+            x,
+            sth,
+            cth,
         }
     }
 
@@ -418,10 +435,8 @@ impl ContactGeometry {
         let yl = t.p[1] - m.y + m.roll * (t.p[2] - m.z - c.tc.1);
         let zl = t.p[2] - m.z - m.roll * (t.p[1] - m.y - c.tc.0);
         let rp = self.rail.table.eval(yl);
-        let x = (-t.slope * c.k_theta).clamp(-0.999, 0.999);
-        let dth = -t.ddz * c.k_theta / (1.0 - x * x).sqrt();
-        let th = x.asin() - c.gamma;
-        let (sth, cth) = th.sin_cos();
+        let dth = -t.ddz * c.k_theta / (1.0 - t.x * t.x).max(1e-6).sqrt();
+        let (sth, cth) = (t.sth, t.cth);
         let dpy = c.cpsi * c.cphi
             + t.slope * (-cth * c.sphi * c.cpsi + sth * c.spsi)
             + t.r * dth * (sth * c.sphi * c.cpsi + cth * c.spsi);
@@ -429,6 +444,42 @@ impl ContactGeometry {
         let dyl = dpy + m.roll * dpz;
         let dzl = dpz - m.roll * dpy;
         (rp.z - zl, rp.dz * dyl - dzl, t, yl)
+    }
+
+    /// One Newton step on g' from the previous minimum `x0` (which moves by micrometres per
+    /// step): accepted if it stays within the tracking bracket and does not raise the gap;
+    /// otherwise None (the caller falls back to the bracketed search).
+    #[allow(clippy::too_many_arguments)]
+    fn newton_step(
+        &self,
+        c: &PoseCtx,
+        zone: usize,
+        x0: f64,
+        zlo: f64,
+        zhi: f64,
+        lo: f64,
+        hi: f64,
+    ) -> Option<GapPoint> {
+        if x0 <= zlo || x0 >= zhi {
+            return None;
+        }
+        let h = 1e-6;
+        let (g0, d0, _, _) = self.gap_slope(c, x0);
+        let (_, d1, _, _) = self.gap_slope(c, x0 + h);
+        let d2 = (d1 - d0) / h;
+        if !(d2 > 0.0) {
+            return None;
+        }
+        let x = x0 - d0 / d2;
+        if (x - x0).abs() > TRACK_BRACKET || x <= zlo || x >= zhi {
+            return None;
+        }
+        let (g, _, t, yl) = self.gap_slope(c, x);
+        if g > g0 + 1e-12 {
+            return None;
+        }
+        let _ = (lo, hi);
+        Some(self.point(c, zone, x, g, t, yl))
     }
 
     /// The zone minimum near sample `x0` (scan step `step`): the root of g' bracketed by the
@@ -563,9 +614,13 @@ impl ContactGeometry {
         rail: &RailMotion,
         out: &mut [GapPoint; MAX_POINTS],
     ) -> usize {
-        let c = self.ctx(pose, rail);
+        self.minima_at(&self.ctx(pose, rail), out)
+    }
+
+    /// [`Self::minima`] for a prepared pose.
+    pub fn minima_at(&self, c: &PoseCtx, out: &mut [GapPoint; MAX_POINTS]) -> usize {
         let mut n = 0;
-        for p in self.scan(&c, self.scan_step).into_iter().flatten() {
+        for p in self.scan(c, self.scan_step).into_iter().flatten() {
             out[n] = p;
             n += 1;
         }
@@ -582,12 +637,11 @@ impl ContactGeometry {
     /// or a far zone closing in is picked up by the next scan, within a fraction of a millisecond.
     pub fn track_minima(
         &self,
-        pose: &WheelsetPose,
-        rail: &RailMotion,
+        c: &PoseCtx,
         prev: &[GapPoint],
         out: &mut [GapPoint; MAX_POINTS],
     ) -> usize {
-        let c = self.ctx(pose, rail);
+        let c = *c;
         let Some((lo, hi)) = self.scan_range(&c) else {
             return 0;
         };
@@ -602,7 +656,8 @@ impl ContactGeometry {
                 let (g, t, yl) = self.gap_at(&c, x);
                 Some(self.point(&c, p.zone, x, g, t, yl))
             } else {
-                self.settle(&c, p.zone, p.wheel_y, TRACK_BRACKET, zlo, zhi, lo, hi)
+                self.newton_step(&c, p.zone, p.wheel_y, zlo, zhi, lo, hi)
+                    .or_else(|| self.settle(&c, p.zone, p.wheel_y, TRACK_BRACKET, zlo, zhi, lo, hi))
             };
             if let Some(q) = found {
                 out[n] = q;
@@ -637,18 +692,24 @@ impl ContactGeometry {
 
     /// Height of the wheel's nominal rolling circle (its lowest point) above the rail crown, m.
     pub fn rolling_circle_height(&self, pose: &WheelsetPose, rail: &RailMotion) -> f64 {
-        let c = self.ctx(pose, rail);
-        self.height_above_crown(&c, 0.0)
+        self.heights(&self.ctx(pose, rail))[0]
     }
 
     /// Height of the flange tip above the rail crown, m (negative: below the crown).
     pub fn flange_tip_height(&self, pose: &WheelsetPose, rail: &RailMotion) -> f64 {
-        let c = self.ctx(pose, rail);
-        self.height_above_crown(&c, self.wheel.flange_tip_y_m)
+        self.heights(&self.ctx(pose, rail))[1]
     }
 
-    fn height_above_crown(&self, c: &PoseCtx, yw: f64) -> f64 {
-        let t = self.trace(c, yw);
+    /// Heights above the rail crown of the rolling circle and of the flange tip, m.
+    pub fn heights(&self, c: &PoseCtx) -> [f64; 2] {
+        [
+            self.height_above_crown(c, 0.0, self.wheel_at_rolling_circle),
+            self.height_above_crown(c, self.wheel.flange_tip_y_m, self.wheel_at_tip),
+        ]
+    }
+
+    fn height_above_crown(&self, c: &PoseCtx, yw: f64, wp: crate::profiles::ProfilePoint) -> f64 {
+        let t = self.trace_with(c, yw, wp);
         let m = &c.rail;
         let crown_z = m.z + m.roll * (self.crown_y - c.tc.0);
         crown_z - t.p[2]

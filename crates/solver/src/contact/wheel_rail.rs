@@ -154,23 +154,25 @@ impl WheelRail {
         out: &mut WheelContact,
     ) {
         let g = &self.geometry;
+        let c = g.ctx(&m.pose, rail);
         let mut pts = [GapPoint::default(); MAX_POINTS];
         let n = if scan || out.n_points == 0 {
-            g.minima(&m.pose, rail, &mut pts)
+            g.minima_at(&c, &mut pts)
         } else {
             let mut prev = [GapPoint::default(); MAX_POINTS];
             let np = out.n_points;
             for (p, q) in prev.iter_mut().zip(&out.points[..np]) {
                 *p = q.geometry;
             }
-            g.track_minima(&m.pose, rail, &prev[..np], &mut pts)
+            g.track_minima(&c, &prev[..np], &mut pts)
         };
+        let [rolling_circle_height, flange_tip_height] = g.heights(&c);
         *out = WheelContact {
             n_points: n,
             min_gap: f64::INFINITY,
             min_gap_wheel_y: f64::NAN,
-            rolling_circle_height: g.rolling_circle_height(&m.pose, rail),
-            flange_tip_height: g.flange_tip_height(&m.pose, rail),
+            rolling_circle_height,
+            flange_tip_height,
             contact_y: [f64::NAN, f64::NAN],
             ..WheelContact::default()
         };
