@@ -467,7 +467,7 @@ impl ContactGeometry {
         let (g0, d0, _, _) = self.gap_slope(c, x0);
         let (_, d1, _, _) = self.gap_slope(c, x0 + h);
         let d2 = (d1 - d0) / h;
-        if !(d2 > 0.0) {
+        if d2.is_nan() || d2 <= 0.0 {
             return None;
         }
         let x = x0 - d0 / d2;
