@@ -85,6 +85,9 @@ pub struct GapPoint {
     pub cos_delta: f64,
     /// Zone: 0 tread, 1 flange.
     pub zone: usize,
+    /// Location of a competing local minimum in the same zone (another basin of nearly the same
+    /// depth, tracked too between scans), m; NaN when there is none.
+    pub alt_y: f64,
 }
 
 /// Geometry of one wheel on one rail, in the right-wheel frame.
@@ -120,6 +123,9 @@ pub struct ContactGeometry {
 
 /// Scan step along the wheel profile, m.
 const SCAN_STEP: f64 = 2.0e-3;
+
+/// A second basin of a zone is tracked when it is less than this shallower than the deepest, m.
+const COMPETE_GAP: f64 = 50.0e-6;
 
 /// Half width of the bracket around the previous minimum when tracking between scans, m.
 const TRACK_BRACKET: f64 = 0.5e-3;
@@ -368,13 +374,21 @@ impl ContactGeometry {
             }
             let (mut best, mut gbest) = (zlo, f64::INFINITY);
             let (mut best_v, mut gbest_v) = (zlo, f64::INFINITY);
+            // The two lowest discrete local minima of the vertical gap (competing basins).
+            let mut minima: [(f64, f64); 2] = [(f64::NAN, f64::INFINITY); 2];
             if fast {
                 let k0 = ((zlo - self.wheel_samples_y0) / step).ceil().max(0.0) as usize;
                 let k1 = (((zhi - self.wheel_samples_y0) / step).floor() as usize)
                     .min(self.wheel_samples.len() - 1);
-                for k in k0..=k1.max(k0) {
-                    let [yw, z, dz] = self.wheel_samples[k.min(self.wheel_samples.len() - 1)];
-                    let (g, gv) = self.scan_gap(c, yw, z, dz);
+                let (mut g_prev2, mut g_prev, mut y_prev) = (f64::INFINITY, f64::INFINITY, zlo);
+                for k in k0..=k1.max(k0) + 1 {
+                    let (g, gv, yw) = if k <= k1.max(k0) {
+                        let [yw, z, dz] = self.wheel_samples[k.min(self.wheel_samples.len() - 1)];
+                        let (g, gv) = self.scan_gap(c, yw, z, dz);
+                        (g, gv, yw)
+                    } else {
+                        (f64::INFINITY, f64::INFINITY, zhi)
+                    };
                     if g < gbest {
                         gbest = g;
                         best = yw;
@@ -383,6 +397,15 @@ impl ContactGeometry {
                         gbest_v = gv;
                         best_v = yw;
                     }
+                    if g_prev <= g_prev2 && g_prev < gv {
+                        if g_prev < minima[0].1 {
+                            minima[1] = minima[0];
+                            minima[0] = (y_prev, g_prev);
+                        } else if g_prev < minima[1].1 {
+                            minima[1] = (y_prev, g_prev);
+                        }
+                    }
+                    (g_prev2, g_prev, y_prev) = (g_prev, gv, yw);
                 }
             } else {
                 let n = ((zhi - zlo) / step).ceil().max(1.0) as usize;
@@ -402,20 +425,23 @@ impl ContactGeometry {
                 let x = best_v.clamp(zlo, zhi);
                 let (g, t, yl) = self.gap_at(c, x);
                 Some(self.point(c, zone, x, g, t, yl))
+            } else if !fast {
+                self.settle(c, zone, best, step, zlo, zhi, lo, hi)
             } else {
                 // Settle from the sample nearest in the normal direction (a steep flank's narrow
-                // valley) and, if it is another sample, from the vertically nearest one; keep the
-                // deeper minimum.
-                let a = self.settle(c, zone, best, step, zlo, zhi, lo, hi);
-                if fast && (best_v - best).abs() > 0.5 * step {
-                    let b = self.settle(c, zone, best_v, step, zlo, zhi, lo, hi);
-                    match (a, b) {
-                        (Some(p), Some(q)) => Some(if q.gap < p.gap { q } else { p }),
-                        (p, q) => p.or(q),
+                // valley), from the vertically nearest one and from the runner-up basin; keep the
+                // deepest and remember a competing basin (conformal throat contact) for tracking.
+                let mut starts = [best, best_v, minima[0].0, minima[1].0];
+                let mut found: [Option<GapPoint>; 4] = [None; 4];
+                for i in 0..starts.len() {
+                    let x = starts[i];
+                    if x.is_nan() || starts[..i].iter().any(|&y| (y - x).abs() < 0.5 * step) {
+                        starts[i] = f64::NAN;
+                        continue;
                     }
-                } else {
-                    a
+                    found[i] = self.settle(c, zone, x, step, zlo, zhi, lo, hi);
                 }
+                choose_with_alternative(&found)
             };
         }
         out
@@ -595,6 +621,7 @@ impl ContactGeometry {
             rail_curvature: rp.ddz / (norm * norm * norm),
             cos_delta: 1.0 / norm,
             zone,
+            alt_y: f64::NAN,
         }
     }
 
@@ -631,8 +658,7 @@ impl ContactGeometry {
     }
 
     /// The contact candidates tracked from the previous step's points `prev` without a new scan:
-    /// each zone's minimum is re-found within ±0.5 mm of where it was (a zone then far from the
-    /// rail is only re-evaluated at its old point). Used between full scans (every few steps):
+    /// each zone's minimum is re-found within ±0.5 mm of where it was. Used between full scans:
     /// between scans a zone's minimum moves by micrometres, and a basin switch in a conformal zone
     /// or a far zone closing in is picked up by the next scan, within a fraction of a millisecond.
     pub fn track_minima(
@@ -651,13 +677,17 @@ impl ContactGeometry {
             if zhi <= zlo {
                 continue;
             }
-            let found = if p.gap > SETTLE_GAP {
-                let x = p.wheel_y.clamp(zlo, zhi);
-                let (g, t, yl) = self.gap_at(&c, x);
-                Some(self.point(&c, p.zone, x, g, t, yl))
+            // Always refined: a point far from the rail in the vertical can be close in the
+            // normal direction on a steep flank. A competing basin is tracked as well.
+            let follow = |x: f64| {
+                self.newton_step(&c, p.zone, x, zlo, zhi, lo, hi)
+                    .or_else(|| self.settle(&c, p.zone, x, TRACK_BRACKET, zlo, zhi, lo, hi))
+            };
+            let main = follow(p.wheel_y);
+            let found = if p.alt_y.is_nan() {
+                main
             } else {
-                self.newton_step(&c, p.zone, p.wheel_y, zlo, zhi, lo, hi)
-                    .or_else(|| self.settle(&c, p.zone, p.wheel_y, TRACK_BRACKET, zlo, zhi, lo, hi))
+                choose_with_alternative(&[main, follow(p.alt_y)])
             };
             if let Some(q) = found {
                 out[n] = q;
@@ -714,6 +744,29 @@ impl ContactGeometry {
         let crown_z = m.z + m.roll * (self.crown_y - c.tc.0);
         crown_z - t.p[2]
     }
+}
+
+/// The deepest of several settled candidates, with the location of a competing minimum (another
+/// basin, more than 1 mm away, less than [`COMPETE_GAP`] shallower) in `alt_y`.
+fn choose_with_alternative(found: &[Option<GapPoint>]) -> Option<GapPoint> {
+    let mut best: Option<GapPoint> = None;
+    for p in found.iter().flatten() {
+        if best.is_none_or(|b| p.gap < b.gap) {
+            best = Some(*p);
+        }
+    }
+    let mut b = best?;
+    let mut alt: Option<GapPoint> = None;
+    for p in found.iter().flatten() {
+        if (p.wheel_y - b.wheel_y).abs() > 1e-3
+            && p.gap < b.gap + COMPETE_GAP
+            && alt.is_none_or(|a| p.gap < a.gap)
+        {
+            alt = Some(*p);
+        }
+    }
+    b.alt_y = alt.map_or(f64::NAN, |a| a.wheel_y);
+    Some(b)
 }
 
 #[cfg(test)]

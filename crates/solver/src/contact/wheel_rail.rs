@@ -20,6 +20,12 @@ use super::kalker::{creep_coefficients, KalkerTable};
 use crate::model::ContactParams;
 use crate::track::{RailLoad, RailMotion};
 
+/// Between full scans the contact points are tracked only while the wheel has moved less than this
+/// relative to its rail since the last scan, m (lateral and vertical) …
+const TRACK_MAX_SHIFT: f64 = 0.1e-3;
+/// … and rad (roll and yaw).
+const TRACK_MAX_ROTATION: f64 = 0.2e-3;
+
 /// Wheelset motion in the right-wheel frame.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct WheelsetMotion {
@@ -75,6 +81,8 @@ pub struct WheelContact {
     pub flange_tip_height: f64,
     /// Smallest / largest wheel coordinate of the points carrying load, m (NaN: none).
     pub contact_y: [f64; 2],
+    /// Pose of the wheel relative to its rail at the last full scan (lateral, vertical, roll, yaw).
+    pub scanned_at: [f64; 4],
 }
 
 impl WheelContact {
@@ -156,7 +164,24 @@ impl WheelRail {
         let g = &self.geometry;
         let c = g.ctx(&m.pose, rail);
         let mut pts = [GapPoint::default(); MAX_POINTS];
-        let n = if scan || out.n_points == 0 {
+        let rel = [
+            m.pose.y - rail.y,
+            m.pose.z - rail.z,
+            m.pose.roll - rail.roll,
+            m.pose.yaw,
+        ];
+        let moved = (rel[0] - out.scanned_at[0]).abs() > TRACK_MAX_SHIFT
+            || (rel[1] - out.scanned_at[1]).abs() > TRACK_MAX_SHIFT
+            || (rel[2] - out.scanned_at[2]).abs() > TRACK_MAX_ROTATION
+            || (rel[3] - out.scanned_at[3]).abs() > TRACK_MAX_ROTATION;
+        // Flange contact (a loaded point in the flange zone) is scanned at every step: its gap
+        // valley is narrow and its basin can change within a step.
+        let flange_loaded = out.points[..out.n_points]
+            .iter()
+            .any(|p| p.normal_force > 0.0 && p.geometry.zone == 1);
+        let full = scan || out.n_points == 0 || moved || flange_loaded;
+        let scanned_at = if full { rel } else { out.scanned_at };
+        let n = if full {
             g.minima_at(&c, &mut pts)
         } else {
             let mut prev = [GapPoint::default(); MAX_POINTS];
@@ -164,7 +189,14 @@ impl WheelRail {
             for (p, q) in prev.iter_mut().zip(&out.points[..np]) {
                 *p = q.geometry;
             }
-            g.track_minima(&c, &prev[..np], &mut pts)
+            let n = g.track_minima(&c, &prev[..np], &mut pts);
+            // A point that can no longer be tracked (its minimum reached the zone edge, or the
+            // wheel left the scan range): scan this wheel afresh.
+            if n < np {
+                g.minima_at(&c, &mut pts)
+            } else {
+                n
+            }
         };
         let [rolling_circle_height, flange_tip_height] = g.heights(&c);
         *out = WheelContact {
@@ -174,6 +206,7 @@ impl WheelRail {
             rolling_circle_height,
             flange_tip_height,
             contact_y: [f64::NAN, f64::NAN],
+            scanned_at,
             ..WheelContact::default()
         };
         if n > 0 {
