@@ -2,14 +2,13 @@
 //! any run, then run (or resume) the sweep with progress bars and draw the figures.
 
 use std::path::{Path, PathBuf};
-use std::sync::Mutex;
 use std::time::Duration;
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use xwind_solver::{Options, Scenario};
 use xwind_sweep::{
     run_sweep, GridPoint, Observer, PointBoundaries, Progress, RunOptions, RunRecord,
-    SolverSimulator, SweepError, SweepFile, SweepReport, SweepSpec,
+    SolverSimulator, SweepError, SweepFile, SweepOutput, SweepReport, SweepSpec,
 };
 
 use crate::args::SweepArgs;
@@ -63,11 +62,10 @@ fn preflight(spec: &SweepSpec, path: &Path) -> anyhow::Result<()> {
 struct Bars {
     points: ProgressBar,
     sims: ProgressBar,
-    last: Mutex<Option<String>>,
 }
 
 impl Bars {
-    fn new(total: usize, quiet: bool) -> Bars {
+    fn new(total: usize, simulations: Option<usize>, quiet: bool) -> Bars {
         let multi = MultiProgress::with_draw_target(if quiet {
             ProgressDrawTarget::hidden()
         } else {
@@ -80,16 +78,29 @@ impl Bars {
             )
             .expect("valid template"),
         );
-        let sims = multi.add(ProgressBar::new_spinner());
-        sims.set_style(
-            ProgressStyle::with_template("simulations  {pos} {msg}").expect("valid template"),
-        );
+        let sims = match simulations {
+            // A study knows its runs up front: a real bar with ETA.
+            Some(n) => {
+                let b = multi.add(ProgressBar::new(n as u64));
+                b.set_style(
+                    ProgressStyle::with_template(
+                        "simulations  {bar:30} {pos}/{len}  eta {eta}  {msg}",
+                    )
+                    .expect("valid template"),
+                );
+                b
+            }
+            None => {
+                let b = multi.add(ProgressBar::new_spinner());
+                b.set_style(
+                    ProgressStyle::with_template("simulations  {pos} {msg}")
+                        .expect("valid template"),
+                );
+                b
+            }
+        };
         sims.enable_steady_tick(Duration::from_millis(500));
-        Bars {
-            points,
-            sims,
-            last: Mutex::new(None),
-        }
+        Bars { points, sims }
     }
 }
 
@@ -116,7 +127,6 @@ impl Observer for Bars {
                 "last: V_T {} km/h, α_w {}°, U {wind:.2} m/s",
                 point.vehicle_speed_kmh, point.attack_angle_deg
             );
-            *self.last.lock().unwrap_or_else(|e| e.into_inner()) = Some(msg.clone());
             self.sims.set_message(msg);
         }
     }
@@ -131,7 +141,26 @@ fn fmt_ms(v: Option<f64>) -> String {
 }
 
 fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
-    let b = &r.boundaries;
+    let b = match &r.output {
+        SweepOutput::Boundaries(b) => b,
+        SweepOutput::Study(s) => {
+            println!(
+                "study '{}': {} runs ({} completed, {} derailed, {} diverged), {} run now, {} reused from the journal",
+                spec.name,
+                s.totals.runs,
+                s.totals.completed,
+                s.totals.derailed,
+                s.totals.diverged,
+                r.simulations_run,
+                r.simulations_reused
+            );
+            if r.manifest.aero_estimate {
+                println!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");
+            }
+            println!("  wrote {}", out.display());
+            return;
+        }
+    };
     println!(
         "sweep '{}': {} grid points, {} simulations run, {} reused from the journal",
         spec.name,
@@ -176,7 +205,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         spec.simulation.clone(),
         xwind_solver::simulate,
     );
-    let bars = Bars::new(spec.points().len(), a.quiet);
+    let bars = Bars::new(spec.points().len(), spec.simulations_total(), a.quiet);
     let options = RunOptions {
         out_dir: out.clone(),
         jobs: a.jobs,

@@ -1,7 +1,8 @@
 //! Run a sweep file with the synthetic simulator (no physics) into a folder, to inspect the
 //! outputs: `cargo run -p xwind-sweep --example synthetic_sweep -- SWEEP.json OUT_DIR [JOBS]`.
+//! A search writes `boundaries.json`, a parameter study `study.json`.
 use xwind_sweep::synthetic::SyntheticSimulator;
-use xwind_sweep::{run_sweep, Comparison, NoObserver, RunOptions, SweepSpec};
+use xwind_sweep::{run_sweep, Comparison, NoObserver, RunOptions, SweepOutput, SweepSpec};
 
 fn main() {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -16,16 +17,26 @@ fn main() {
     for w in &report.warnings {
         eprintln!("warning: {w}");
     }
-    println!(
-        "{} points, {} simulations ({} reused), {:.2} per point (max {})",
-        report.boundaries.totals.points,
-        report.simulations_run,
-        report.simulations_reused,
-        report.boundaries.totals.simulations_per_point_mean,
-        report.boundaries.totals.simulations_per_point_max
-    );
-    print!(
-        "{}",
-        Comparison::from_boundaries(&report.boundaries).to_markdown()
-    );
+    match &report.output {
+        SweepOutput::Boundaries(b) => {
+            println!(
+                "{} points, {} simulations ({} reused), {:.2} per point (max {})",
+                b.totals.points,
+                report.simulations_run,
+                report.simulations_reused,
+                b.totals.simulations_per_point_mean,
+                b.totals.simulations_per_point_max
+            );
+            print!("{}", Comparison::from_boundaries(b).to_markdown());
+        }
+        SweepOutput::Study(s) => println!(
+            "study: {} runs ({} simulated, {} reused): {} completed, {} derailed, {} diverged",
+            s.totals.runs,
+            report.simulations_run,
+            report.simulations_reused,
+            s.totals.completed,
+            s.totals.derailed,
+            s.totals.diverged
+        ),
+    }
 }

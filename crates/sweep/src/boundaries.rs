@@ -228,8 +228,9 @@ impl PointBoundaries {
 }
 
 impl Boundaries {
-    /// Assemble the boundaries of a sweep from its point results (in grid order).
-    pub fn build(spec: &SweepSpec, points: Vec<PointBoundaries>) -> Boundaries {
+    /// Assemble the boundaries of a search sweep from its point results (in grid order); `range`
+    /// is the sweep's search range ([`SweepSpec::search_range`]).
+    pub fn build(spec: &SweepSpec, range: &WindRange, points: Vec<PointBoundaries>) -> Boundaries {
         let ns = spec.grid.vehicle_speed_kmh.len();
         let na = spec.grid.attack_angle_deg.len();
         let grid_of = |f: &dyn Fn(&PointBoundaries) -> Option<f64>| -> Vec<Vec<Option<f64>>> {
@@ -288,11 +289,14 @@ impl Boundaries {
             config_hash: spec.config_hash(),
             aero_estimate: aero_estimate(spec),
             grid: spec.grid.clone(),
-            wind_speed_ms: spec.wind_speed_ms.clone(),
+            wind_speed_ms: range.clone(),
             criteria: spec.criteria.clone(),
             warning_criterion: WARNING_CRITERION.to_string(),
             derailment_criterion: DERAILMENT_CRITERION.to_string(),
-            secant_variable: spec.search_config().secant_variable,
+            secant_variable: spec
+                .search_config()
+                .map(|c| c.secant_variable)
+                .unwrap_or_default(),
             totals,
             points,
             surfaces,

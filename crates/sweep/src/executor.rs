@@ -1,7 +1,10 @@
-//! Runs a sweep: one [`PointSearch`] per grid point, grid points in parallel on a local rayon
-//! pool of `jobs` threads, every simulation journaled, journaled runs replayed, then
-//! `boundaries.json` and `manifest.json` written. Results do not depend on the thread count or on
-//! interruptions: each point's search depends only on its own observations.
+//! Runs a sweep. A search runs one [`PointSearch`] per grid point, grid points in parallel; a
+//! parameter study runs every (grid point, wind) once, runs in parallel. Both share everything
+//! else: a local rayon pool of `jobs` threads, every simulation journaled, journaled runs replayed
+//! instead of simulated, cancellation, progress through the [`Observer`], then the results file
+//! (`boundaries.json` or `study.json`) and `manifest.json`. Results do not depend on the thread
+//! count or on interruptions: each point's search depends only on its own observations, each
+//! study run only on its scenario, and results are assembled in grid order.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -16,9 +19,11 @@ use crate::grid::GridPoint;
 use crate::journal::{Journal, JournalHeader, JournalRecord, Replay, JOURNAL_FORMAT};
 use crate::manifest::{Manifest, RunInfo, MANIFEST_FILE};
 use crate::progress::{Observer, Progress};
-use crate::search::{PointSearch, Step};
+use crate::record::RunRecord;
+use crate::search::{PointSearch, SearchConfig, Step};
 use crate::simulator::Simulator;
-use crate::spec::SweepSpec;
+use crate::spec::{SweepMode, SweepSpec, WindRange};
+use crate::study::{Study, STUDY_FILE};
 use crate::PROGRAM_VERSION;
 
 /// How to run a sweep.
@@ -35,11 +40,20 @@ pub struct RunOptions {
     pub cancel: Option<Arc<AtomicBool>>,
 }
 
+/// The results of a finished sweep: boundaries of a search, or a study's values.
+#[derive(Debug, Clone)]
+pub enum SweepOutput {
+    /// A critical-speed search (written to `boundaries.json`).
+    Boundaries(Boundaries),
+    /// A parameter study (written to `study.json`).
+    Study(Study),
+}
+
 /// What a finished sweep produced.
 #[derive(Debug, Clone)]
 pub struct SweepReport {
-    /// The boundaries (also written to `boundaries.json`).
-    pub boundaries: Boundaries,
+    /// The boundaries or the study (also written to [`Self::output_path`]).
+    pub output: SweepOutput,
     /// The manifest (also written to `manifest.json`).
     pub manifest: Manifest,
     /// Warnings for the user (torn journal line, old journal moved aside).
@@ -50,10 +64,28 @@ pub struct SweepReport {
     pub simulations_reused: usize,
     /// Path of the journal.
     pub journal_path: PathBuf,
-    /// Path of `boundaries.json`.
-    pub boundaries_path: PathBuf,
+    /// Path of the results file: `boundaries.json` (search) or `study.json` (study).
+    pub output_path: PathBuf,
     /// Path of `manifest.json`.
     pub manifest_path: PathBuf,
+}
+
+impl SweepReport {
+    /// The boundaries, for a search sweep.
+    pub fn boundaries(&self) -> Option<&Boundaries> {
+        match &self.output {
+            SweepOutput::Boundaries(b) => Some(b),
+            SweepOutput::Study(_) => None,
+        }
+    }
+
+    /// The study, for a parameter study.
+    pub fn study(&self) -> Option<&Study> {
+        match &self.output {
+            SweepOutput::Study(s) => Some(s),
+            SweepOutput::Boundaries(_) => None,
+        }
+    }
 }
 
 /// The journal header of a sweep.
@@ -66,11 +98,11 @@ pub fn journal_header(spec: &SweepSpec) -> JournalHeader {
         program_version: PROGRAM_VERSION.to_string(),
         points: spec.points().len(),
         criteria: spec.criteria.clone(),
+        study_wind_speed_ms: spec.study().map(|s| s.wind_speed_ms.clone()),
     }
 }
 
 struct Shared<'a> {
-    spec: &'a SweepSpec,
     sim: &'a dyn Simulator,
     observer: &'a dyn Observer,
     journal: &'a Journal,
@@ -80,6 +112,9 @@ struct Shared<'a> {
     stop: AtomicBool,
     points_total: usize,
     points_done: AtomicUsize,
+    simulations_total: Option<usize>,
+    /// Study: runs still to finish at each grid point (empty for a search).
+    remaining: Vec<AtomicUsize>,
     run: AtomicUsize,
     reused: AtomicUsize,
 }
@@ -89,6 +124,7 @@ impl Shared<'_> {
         Progress {
             points_total: self.points_total,
             points_done: self.points_done.load(Ordering::SeqCst),
+            simulations_total: self.simulations_total,
             simulations_run: self.run.load(Ordering::SeqCst),
             simulations_reused: self.reused.load(Ordering::SeqCst),
         }
@@ -104,52 +140,88 @@ impl Shared<'_> {
         }
     }
 
+    /// The record of `point` at `wind`: replayed from the journal if it is there, else simulated
+    /// and journaled (unless the sweep is stopping). Returns whether it was replayed.
+    fn simulate(&self, point: &GridPoint, wind: f64) -> Result<(RunRecord, bool), SweepError> {
+        if let Some(r) = self.replay.get(point.index, wind) {
+            self.reused.fetch_add(1, Ordering::SeqCst);
+            return Ok((r.clone(), true));
+        }
+        if self.stopping() {
+            return Err(self.interrupted());
+        }
+        let record = self.sim.run(point, wind).map_err(|source| {
+            self.stop.store(true, Ordering::SeqCst);
+            SweepError::Simulation {
+                vehicle_speed_kmh: point.vehicle_speed_kmh,
+                attack_angle_deg: point.attack_angle_deg,
+                wind_ms: wind,
+                source,
+            }
+        })?;
+        if let Err(e) = self
+            .journal
+            .append(&JournalRecord::new(point, wind, &record))
+        {
+            self.stop.store(true, Ordering::SeqCst);
+            return Err(e);
+        }
+        self.run.fetch_add(1, Ordering::SeqCst);
+        Ok((record, false))
+    }
+
     /// Search one grid point to the end.
-    fn run_point(&self, point: &GridPoint) -> Result<PointBoundaries, SweepError> {
-        let mut search = PointSearch::new(self.spec.search_config());
+    fn search_point(
+        &self,
+        point: &GridPoint,
+        config: &SearchConfig,
+        range: &WindRange,
+    ) -> Result<PointBoundaries, SweepError> {
+        let mut search = PointSearch::new(config.clone());
         while let Step::Run(wind) = search.next() {
-            let (record, reused) = match self.replay.get(point.index, wind) {
-                Some(r) => {
-                    self.reused.fetch_add(1, Ordering::SeqCst);
-                    (r.clone(), true)
-                }
-                None => {
-                    if self.stopping() {
-                        return Err(self.interrupted());
-                    }
-                    let record = self.sim.run(point, wind).map_err(|source| {
-                        self.stop.store(true, Ordering::SeqCst);
-                        SweepError::Simulation {
-                            vehicle_speed_kmh: point.vehicle_speed_kmh,
-                            attack_angle_deg: point.attack_angle_deg,
-                            wind_ms: wind,
-                            source,
-                        }
-                    })?;
-                    if let Err(e) = self
-                        .journal
-                        .append(&JournalRecord::new(point, wind, &record))
-                    {
-                        self.stop.store(true, Ordering::SeqCst);
-                        return Err(e);
-                    }
-                    self.run.fetch_add(1, Ordering::SeqCst);
-                    (record, false)
-                }
-            };
+            let (record, reused) = self.simulate(point, wind)?;
             self.observer
                 .simulation_finished(point, wind, &record, reused, self.progress());
             search.observe(wind, record);
         }
-        let result = PointBoundaries::from_search(point, &search, &self.spec.wind_speed_ms);
+        let result = PointBoundaries::from_search(point, &search, range);
         self.points_done.fetch_add(1, Ordering::SeqCst);
         self.observer
             .point_finished(point, &result, self.progress());
         Ok(result)
     }
+
+    /// One run of a study; the point counts as done with its last wind.
+    fn study_run(&self, point: &GridPoint, wind: f64) -> Result<RunRecord, SweepError> {
+        let (record, reused) = self.simulate(point, wind)?;
+        if self.remaining[point.index].fetch_sub(1, Ordering::SeqCst) == 1 {
+            self.points_done.fetch_add(1, Ordering::SeqCst);
+        }
+        self.observer
+            .simulation_finished(point, wind, &record, reused, self.progress());
+        Ok(record)
+    }
+
+    /// The results in order, or the first error (an interruption once every unit has stopped).
+    fn collect<T>(&self, results: Vec<Result<T, SweepError>>) -> Result<Vec<T>, SweepError> {
+        let mut done = Vec::with_capacity(results.len());
+        let mut interrupted = false;
+        for r in results {
+            match r {
+                Ok(x) => done.push(x),
+                Err(SweepError::Interrupted { .. }) => interrupted = true,
+                Err(e) => return Err(e),
+            }
+        }
+        if interrupted {
+            return Err(self.interrupted());
+        }
+        Ok(done)
+    }
 }
 
-/// Run (or resume) a sweep into `options.out_dir`: journal, `boundaries.json`, `manifest.json`.
+/// Run (or resume) a sweep into `options.out_dir`: journal, then `boundaries.json` (a search) or
+/// `study.json` (a parameter study), and `manifest.json`.
 pub fn run_sweep(
     spec: &SweepSpec,
     sim: &dyn Simulator,
@@ -169,8 +241,8 @@ pub fn run_sweep(
             message: e.to_string(),
         })?;
     let threads = pool.current_num_threads();
+    let winds_per_point = spec.study().map_or(0, |s| s.wind_speed_ms.len());
     let shared = Shared {
-        spec,
         sim,
         observer,
         journal: &opened.journal,
@@ -179,34 +251,54 @@ pub fn run_sweep(
         stop: AtomicBool::new(false),
         points_total: points.len(),
         points_done: AtomicUsize::new(0),
+        simulations_total: spec.simulations_total(),
+        remaining: (0..if spec.is_study() { points.len() } else { 0 })
+            .map(|_| AtomicUsize::new(winds_per_point))
+            .collect(),
         run: AtomicUsize::new(0),
         reused: AtomicUsize::new(0),
     };
     observer.started(shared.progress(), opened.replay.len());
-    let results: Vec<Result<PointBoundaries, SweepError>> = pool.install(|| {
-        points
-            .par_iter()
-            .with_max_len(1)
-            .map(|p| shared.run_point(p))
-            .collect()
-    });
-    let mut done = Vec::with_capacity(results.len());
-    let mut interrupted = None;
-    for r in results {
-        match r {
-            Ok(p) => done.push(p),
-            Err(e @ SweepError::Interrupted { .. }) => interrupted = Some(e),
-            Err(e) => return Err(e),
+    let (output, text, file) = match &spec.mode {
+        SweepMode::Search(range) => {
+            let config = spec
+                .search_config()
+                .expect("a search sweep has a search configuration");
+            let results = pool.install(|| {
+                points
+                    .par_iter()
+                    .with_max_len(1)
+                    .map(|p| shared.search_point(p, &config, range))
+                    .collect()
+            });
+            let done = shared.collect(results)?;
+            let b = Boundaries::build(spec, range, done);
+            let text = b.to_json();
+            (SweepOutput::Boundaries(b), text, BOUNDARIES_FILE)
         }
-    }
-    if interrupted.is_some() {
-        return Err(shared.interrupted());
-    }
-    let boundaries = Boundaries::build(spec, done);
+        SweepMode::Study(study) => {
+            // Every (point, wind) in row-major order [speed][angle][wind]; each run is a unit of
+            // parallel work, so small grids with many winds use every thread too.
+            let runs: Vec<(GridPoint, f64)> = points
+                .iter()
+                .flat_map(|p| study.wind_speed_ms.iter().map(move |&u| (*p, u)))
+                .collect();
+            let results = pool.install(|| {
+                runs.par_iter()
+                    .with_max_len(1)
+                    .map(|(p, u)| shared.study_run(p, *u))
+                    .collect()
+            });
+            let records = shared.collect(results)?;
+            let s = Study::build(spec, &study.wind_speed_ms, &records);
+            let text = s.to_json();
+            (SweepOutput::Study(s), text, STUDY_FILE)
+        }
+    };
     let simulations_run = shared.run.load(Ordering::SeqCst);
     let simulations_reused = shared.reused.load(Ordering::SeqCst);
-    let boundaries_path = options.out_dir.join(BOUNDARIES_FILE);
-    write_atomic(&boundaries_path, &boundaries.to_json())?;
+    let output_path = options.out_dir.join(file);
+    write_atomic(&output_path, &text)?;
     let manifest = Manifest::new(
         spec,
         RunInfo {
@@ -221,13 +313,13 @@ pub fn run_sweep(
     let manifest_path = options.out_dir.join(MANIFEST_FILE);
     write_atomic(&manifest_path, &manifest.to_json())?;
     Ok(SweepReport {
-        boundaries,
+        output,
         manifest,
         warnings: opened.warnings,
         simulations_run,
         simulations_reused,
         journal_path: opened.journal.path().to_path_buf(),
-        boundaries_path,
+        output_path,
         manifest_path,
     })
 }

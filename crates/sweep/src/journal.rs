@@ -1,8 +1,9 @@
 //! The journal `results/<name>/journal.jsonl` (SPEC §5): a header line with the configuration
 //! hash, then one JSON line per finished simulation, each appended, flushed and `sync_data`-ed on
-//! its own. Running the same sweep again replays the journal: the search asks for the same winds,
-//! and a wind found in the journal for that grid point (exact `f64` equality) is taken from it
-//! instead of simulated. Interrupting loses at most the runs in flight.
+//! its own. Running the same sweep again replays the journal: the search asks for the same winds
+//! (a study for its listed winds), and a wind found in the journal for that grid point (exact
+//! `f64` equality) is taken from it instead of simulated. Interrupting loses at most the runs in
+//! flight.
 //!
 //! ```text
 //! {"journal":"xwind-sweep","format":1,"config_hash":"fnv1a64:…","name":"fig12a","program_version":"0.1.0","points":9,"criteria":["nadal",…]}
@@ -45,8 +46,12 @@ pub struct JournalHeader {
     pub program_version: String,
     /// Number of grid points.
     pub points: usize,
-    /// Criteria searched.
+    /// Criteria searched (a study: reported; information only).
     pub criteria: Vec<String>,
+    /// The winds of a parameter study, m/s (absent for a search; information only, the winds are
+    /// also part of the hash).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study_wind_speed_ms: Option<Vec<f64>>,
 }
 
 /// One finished simulation.
@@ -135,7 +140,12 @@ fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
 }
 
 /// Files of a results folder that belong to one configuration and are moved aside together.
-pub const RESULT_FILES: [&str; 3] = [JOURNAL_FILE, "boundaries.json", "manifest.json"];
+pub const RESULT_FILES: [&str; 4] = [
+    JOURNAL_FILE,
+    crate::boundaries::BOUNDARIES_FILE,
+    crate::study::STUDY_FILE,
+    crate::manifest::MANIFEST_FILE,
+];
 
 /// Move the existing `files` of `dir` aside as `<file>.<n>.old`, with the smallest `n ≥ 1` free
 /// for all of them; returns the new path of each file moved.
@@ -164,7 +174,8 @@ impl Journal {
     ///
     /// - No journal: a new one is written with the header.
     /// - `fresh`: an existing journal is moved aside (`journal.jsonl.<n>.old`, with
-    ///   `boundaries.json` and `manifest.json` beside it as `….<n>.old`) and a new one begun.
+    ///   `boundaries.json`, `study.json` and `manifest.json` beside it as `….<n>.old`) and a new
+    ///   one begun.
     /// - Same configuration hash: its records are loaded for replay; a torn last line (an
     ///   interrupted write) is dropped from the file with a warning.
     /// - Different hash: [`SweepError::JournalMismatch`].

@@ -17,6 +17,10 @@
 //! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
 //!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
 //!   ([`Boundaries`], schema in `BOUNDARIES.md`) and `manifest.json` ([`Manifest`]).
+//! - Parameter studies (paper §4.2–4.3, Figs. 10–11): a sweep file with
+//!   `"study": { "wind_speed_ms": [..] }` ([`SweepMode::Study`]) simulates every grid point at
+//!   every listed wind, no search; the same executor, journal and resume write `study.json`
+//!   ([`Study`], criteria values over `[speed][angle][wind]`) instead of `boundaries.json`.
 //! - [`Comparison`]: criteria ranked by conservativeness (`xwind compare`).
 //!
 //! The library prints nothing and never reaches into solver internals: it uses only `Model`,
@@ -36,12 +40,13 @@ pub mod record;
 pub mod search;
 pub mod simulator;
 pub mod spec;
+pub mod study;
 pub mod synthetic;
 
 pub use boundaries::{Areas, Boundaries, PointBoundaries, Surfaces, SweepTotals};
 pub use compare::{Comparison, ComparisonRow};
 pub use error::{SpecError, SweepError};
-pub use executor::{journal_header, run_sweep, RunOptions, SweepReport};
+pub use executor::{journal_header, run_sweep, RunOptions, SweepOutput, SweepReport};
 pub use grid::GridPoint;
 pub use journal::{Journal, JournalHeader, JournalRecord};
 pub use manifest::Manifest;
@@ -53,8 +58,12 @@ pub use search::{
 };
 pub use simulator::{SimulateFn, Simulator, SolverSimulator};
 pub use spec::{
-    CriteriaSelection, GridSection, ModelSection, SimulationSection, SweepFile, SweepSpec,
-    WindRange,
+    CriteriaSelection, GridSection, ModelSection, SimulationSection, StudySection, SweepFile,
+    SweepMode, SweepSpec, WindRange,
+};
+pub use study::{
+    Cube, Study, StudyAxes, StudyCriterion, StudyOutcomes, StudyRunStatus, StudyTotals,
+    RANGE_CRITERIA, STUDY_FILE, STUDY_SCHEMA,
 };
 
 /// Version of this program (the workspace version).

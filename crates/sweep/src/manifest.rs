@@ -1,6 +1,7 @@
 //! `manifest.json`: what a sweep was run with (resolved sweep and model, their sources, whether
 //! the aerodynamic coefficients are an estimate), by which program, how long it took and on how
-//! many threads. Unlike `boundaries.json` it holds wall times, so it differs between runs.
+//! many threads. Unlike `boundaries.json` and `study.json` it holds wall times, so it differs
+//! between runs.
 
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -92,8 +93,9 @@ pub struct Manifest {
     pub sweep: Value,
     /// The resolved model (every parameter, defaults included).
     pub model: Value,
-    /// Search settings.
-    pub search: SearchInfo,
+    /// Search settings (absent for a parameter study, which searches nothing).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub search: Option<SearchInfo>,
     /// This session.
     pub run: RunInfo,
     /// Files in the results folder written by the sweep.
@@ -153,16 +155,20 @@ impl Manifest {
             sources,
             sweep: serde_json::to_value(spec.resolved()).unwrap_or(Value::Null),
             model,
-            search: SearchInfo {
+            search: spec.search_config().map(|c| SearchInfo {
                 algorithm: SEARCH_VERSION.to_string(),
-                secant_variable: spec.search_config().secant_variable,
+                secant_variable: c.secant_variable,
                 wind_resolution_ms: WIND_RESOLUTION_MS,
-                zero_wind_assumed_safe: spec.wind_speed_ms.min == 0.0,
-            },
+                zero_wind_assumed_safe: c.u_min_ms == 0.0,
+            }),
             run,
             outputs: vec![
                 crate::journal::JOURNAL_FILE.to_string(),
-                crate::boundaries::BOUNDARIES_FILE.to_string(),
+                if spec.is_study() {
+                    crate::study::STUDY_FILE.to_string()
+                } else {
+                    crate::boundaries::BOUNDARIES_FILE.to_string()
+                },
                 MANIFEST_FILE.to_string(),
             ],
         }

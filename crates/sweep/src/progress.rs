@@ -10,8 +10,12 @@ use crate::record::RunRecord;
 pub struct Progress {
     /// Grid points in the sweep.
     pub points_total: usize,
-    /// Grid points finished (all criteria resolved).
+    /// Grid points finished (search: all criteria resolved; study: every wind simulated).
     pub points_done: usize,
+    /// Simulations the whole sweep needs, when known up front: grid points × winds for a study
+    /// (including runs replayed from the journal); `None` for a search, whose run count depends
+    /// on what it finds.
+    pub simulations_total: Option<usize>,
     /// Simulations run in this session.
     pub simulations_run: usize,
     /// Runs taken from the journal instead of simulating.
@@ -39,7 +43,8 @@ pub trait Observer: Sync {
         let _ = (point, wind_ms, record, reused, progress);
     }
 
-    /// A grid point finished, with its critical speeds and boundaries.
+    /// A grid point of a search finished, with its critical speeds and boundaries (not called
+    /// for a study: its progress is `points_done` and the simulation counters).
     fn point_finished(&self, point: &GridPoint, result: &PointBoundaries, progress: Progress) {
         let _ = (point, result, progress);
     }

@@ -1,13 +1,14 @@
 //! What the search needs from one simulation: per criterion whether its limit was exceeded, the
-//! normalised margin, the value for reporting, and how the run ended.
+//! normalised margin, the value and limit for reporting, and how the run ended.
 
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use xwind_solver::outcome::Limit;
 use xwind_solver::{Outcome, RunStatus};
 
 /// One criterion as seen by one run.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct CriterionObs {
     /// The limit was exceeded at some time during the run (for `derailment`: the vehicle derailed).
@@ -25,6 +26,11 @@ pub struct CriterionObs {
     /// Largest value (contact position), mm.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max: Option<f64>,
+    /// The limit the value was judged against, in the criterion's unit: a number, or `[min, max]`
+    /// for `contact_position` (for reporting; absent for the yes/no `derailment`, and in journals
+    /// written before limits were recorded).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<Limit>,
 }
 
 /// Everything a sweep keeps of one simulation (no time histories: sweep memory stays bounded).
@@ -41,6 +47,15 @@ pub struct RunRecord {
 /// Keep only finite numbers (JSON has no NaN; a NaN margin must never steer the search).
 fn finite(x: Option<f64>) -> Option<f64> {
     x.filter(|v| v.is_finite())
+}
+
+/// A limit worth recording: finite numbers only; the yes/no [`Limit::None`] is no limit.
+fn finite_limit(l: Limit) -> Option<Limit> {
+    match l {
+        Limit::Upper(x) if x.is_finite() => Some(l),
+        Limit::Band([a, b]) if a.is_finite() && b.is_finite() => Some(l),
+        _ => None,
+    }
 }
 
 impl RunRecord {
@@ -64,6 +79,7 @@ impl RunRecord {
                     value: finite(c.value),
                     min: finite(c.min),
                     max: finite(c.max),
+                    limit: finite_limit(c.limit),
                 },
             );
         }
@@ -75,6 +91,7 @@ impl RunRecord {
                 value: None,
                 min: None,
                 max: None,
+                limit: None,
             }
         });
         RunRecord {

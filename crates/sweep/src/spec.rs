@@ -14,6 +14,12 @@
 //!   "criteria": "all"
 //! }
 //! ```
+//!
+//! A **parameter study** (paper Figs. 10–11) replaces the search range by a list of winds:
+//! `"study": { "wind_speed_ms": [12, 16, 20, 24] }` simulates every grid point at every listed
+//! wind and records the criteria values ([`crate::study`]); it searches nothing, so a study has no
+//! `wind_speed_ms` search range (giving both is an error). A sweep is one or the other
+//! ([`SweepMode`]).
 
 use std::collections::BTreeMap;
 
@@ -134,6 +140,23 @@ pub struct WindRange {
     pub tolerance: f64,
 }
 
+/// The winds of a parameter study (`"study": { "wind_speed_ms": [..] }`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    /// Wind speeds U simulated at every grid point, m/s, strictly increasing (allowed 0 … 100).
+    pub wind_speed_ms: Vec<f64>,
+}
+
+/// What a sweep does at every grid point.
+#[derive(Debug, Clone, PartialEq)]
+pub enum SweepMode {
+    /// Search the critical wind speed of every criterion in this range (`boundaries.json`).
+    Search(WindRange),
+    /// Simulate every listed wind and record the criteria values (`study.json`).
+    Study(StudySection),
+}
+
 /// `"all"` or a list of criterion keys.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub enum CriteriaSelection {
@@ -192,9 +215,13 @@ pub struct SweepFile {
     pub simulation: SimulationSection,
     /// The grid.
     pub grid: GridSection,
-    /// The wind-speed search range.
-    pub wind_speed_ms: WindRange,
-    /// Criteria to search (default `"all"`).
+    /// The wind-speed search range (required unless `study` is given; not allowed with it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_speed_ms: Option<WindRange>,
+    /// A parameter study instead of a search: the winds simulated at every grid point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study: Option<StudySection>,
+    /// Criteria to search, or to report in a study (default `"all"`).
     #[serde(default)]
     pub criteria: CriteriaSelection,
 }
@@ -235,8 +262,8 @@ pub struct SweepSpec {
     pub simulation: SimulationSection,
     /// The grid.
     pub grid: GridSection,
-    /// The search range.
-    pub wind_speed_ms: WindRange,
+    /// Search (with its range) or study (with its winds).
+    pub mode: SweepMode,
     /// Criterion keys, in [`CRITERIA`] order.
     pub criteria: Vec<String>,
 }
@@ -254,8 +281,12 @@ pub struct ResolvedSweep<'a> {
     pub simulation: &'a SimulationSection,
     /// Grid.
     pub grid: &'a GridSection,
-    /// Search range.
-    pub wind_speed_ms: &'a WindRange,
+    /// Search range (search sweeps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_speed_ms: Option<&'a WindRange>,
+    /// Study winds (parameter studies).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub study: Option<&'a StudySection>,
     /// Criteria (resolved list).
     pub criteria: &'a [String],
 }
@@ -270,12 +301,13 @@ fn check_range(key: &str, v: f64, (lo, hi): (f64, f64), unit: &str) -> Result<()
     Ok(())
 }
 
+/// A list of distinct values in increasing order within `range` (grid axes, study winds).
 fn check_axis(key: &str, values: &[f64], range: (f64, f64), unit: &str) -> Result<(), SpecError> {
     if values.is_empty() {
         return Err(SpecError::new(
             key,
             format!(
-                "the grid is empty: list at least one value in [{}, {}] {unit}",
+                "the list is empty: give at least one value in [{}, {}] {unit}",
                 range.0, range.1
             ),
         ));
@@ -287,7 +319,7 @@ fn check_axis(key: &str, values: &[f64], range: (f64, f64), unit: &str) -> Resul
         if let Some(j) = values[..i].iter().position(|&w| w == v) {
             return Err(SpecError::new(
                 format!("{key}[{i}]"),
-                format!("duplicate value {v} (also at [{j}]); every grid value must be distinct"),
+                format!("duplicate value {v} (also at [{j}]); every value must be distinct"),
             ));
         }
     }
@@ -431,6 +463,61 @@ fn resolve_model(section: &ModelSection, base: Option<Model>) -> Result<Model, S
     })
 }
 
+fn check_search_range(w: WindRange) -> Result<WindRange, SpecError> {
+    check_range("wind_speed_ms.min", w.min, WIND_RANGE_MS, "m/s")?;
+    check_range("wind_speed_ms.max", w.max, WIND_RANGE_MS, "m/s")?;
+    if w.min >= w.max {
+        return Err(SpecError::new(
+            "wind_speed_ms.min",
+            format!(
+                "must be below wind_speed_ms.max (got min = {}, max = {})",
+                w.min, w.max
+            ),
+        ));
+    }
+    if !w.tolerance.is_finite() || w.tolerance < MIN_TOLERANCE_MS || w.tolerance > w.max - w.min {
+        return Err(SpecError::new(
+            "wind_speed_ms.tolerance",
+            format!(
+                "must be a finite number in [{MIN_TOLERANCE_MS}, max − min = {}] m/s, got {}",
+                w.max - w.min,
+                w.tolerance
+            ),
+        ));
+    }
+    Ok(w)
+}
+
+/// A sweep searches (`wind_speed_ms` range) or studies (`study.wind_speed_ms` list), never both.
+fn resolve_mode(
+    range: Option<WindRange>,
+    study: Option<StudySection>,
+) -> Result<SweepMode, SpecError> {
+    match (range, study) {
+        (Some(w), None) => check_search_range(w).map(SweepMode::Search),
+        (None, Some(s)) => {
+            check_axis(
+                "study.wind_speed_ms",
+                &s.wind_speed_ms,
+                WIND_RANGE_MS,
+                "m/s",
+            )?;
+            Ok(SweepMode::Study(s))
+        }
+        (Some(_), Some(_)) => Err(SpecError::new(
+            "wind_speed_ms",
+            "not used by a parameter study: `study` simulates the winds listed in \
+             study.wind_speed_ms and searches nothing. Remove `wind_speed_ms`, or remove `study` \
+             to search for critical wind speeds",
+        )),
+        (None, None) => Err(SpecError::new(
+            "wind_speed_ms",
+            "missing: give the search range, e.g. \"wind_speed_ms\": { \"max\": 60 }, or a \
+             parameter study, e.g. \"study\": { \"wind_speed_ms\": [12, 16, 20] }",
+        )),
+    }
+}
+
 impl SweepSpec {
     /// Parse and validate sweep JSON with the built-in model (no `model.file`).
     pub fn from_json(text: &str) -> Result<SweepSpec, SpecError> {
@@ -462,33 +549,15 @@ impl SweepSpec {
             ANGLE_RANGE_DEG,
             "degrees",
         )?;
-        let w = &file.wind_speed_ms;
-        check_range("wind_speed_ms.min", w.min, WIND_RANGE_MS, "m/s")?;
-        check_range("wind_speed_ms.max", w.max, WIND_RANGE_MS, "m/s")?;
-        if w.min >= w.max {
-            return Err(SpecError::new(
-                "wind_speed_ms.min",
-                format!(
-                    "must be below wind_speed_ms.max (got min = {}, max = {})",
-                    w.min, w.max
-                ),
-            ));
-        }
-        if !w.tolerance.is_finite() || w.tolerance < MIN_TOLERANCE_MS || w.tolerance > w.max - w.min
-        {
-            return Err(SpecError::new(
-                "wind_speed_ms.tolerance",
-                format!(
-                    "must be a finite number in [{MIN_TOLERANCE_MS}, max − min = {}] m/s, got {}",
-                    w.max - w.min,
-                    w.tolerance
-                ),
-            ));
-        }
+        let mode = resolve_mode(file.wind_speed_ms, file.study)?;
         let criteria = resolve_criteria(&file.criteria)?;
         // Backstop: every scenario of the grid must pass the solver's own checks.
+        let winds = match &mode {
+            SweepMode::Search(w) => vec![w.min, w.max],
+            SweepMode::Study(s) => s.wind_speed_ms.clone(),
+        };
         for p in grid_points(&file.grid.vehicle_speed_kmh, &file.grid.attack_angle_deg) {
-            for u in [w.min, w.max] {
+            for &u in &winds {
                 let sc = Scenario {
                     vehicle_speed_kmh: p.vehicle_speed_kmh,
                     wind_speed_ms: u,
@@ -512,20 +581,48 @@ impl SweepSpec {
             model,
             simulation: file.simulation,
             grid: file.grid,
-            wind_speed_ms: file.wind_speed_ms,
+            mode,
             criteria,
         })
     }
 
-    /// The search configuration of every grid point.
-    pub fn search_config(&self) -> SearchConfig {
-        SearchConfig {
-            u_min_ms: self.wind_speed_ms.min,
-            u_max_ms: self.wind_speed_ms.max,
-            tolerance_ms: self.wind_speed_ms.tolerance,
+    /// The search range, for a search sweep.
+    pub fn search_range(&self) -> Option<&WindRange> {
+        match &self.mode {
+            SweepMode::Search(w) => Some(w),
+            SweepMode::Study(_) => None,
+        }
+    }
+
+    /// The study section, for a parameter study.
+    pub fn study(&self) -> Option<&StudySection> {
+        match &self.mode {
+            SweepMode::Study(s) => Some(s),
+            SweepMode::Search(_) => None,
+        }
+    }
+
+    /// Whether this sweep is a parameter study.
+    pub fn is_study(&self) -> bool {
+        self.study().is_some()
+    }
+
+    /// The search configuration of every grid point (`None` for a study).
+    pub fn search_config(&self) -> Option<SearchConfig> {
+        self.search_range().map(|w| SearchConfig {
+            u_min_ms: w.min,
+            u_max_ms: w.max,
+            tolerance_ms: w.tolerance,
             criteria: self.criteria.clone(),
             secant_variable: SecantVariable::default(),
-        }
+        })
+    }
+
+    /// Simulations of the whole sweep when known up front: grid points × study winds for a study,
+    /// `None` for a search (its run count depends on what it finds).
+    pub fn simulations_total(&self) -> Option<usize> {
+        self.study()
+            .map(|s| self.points().len() * s.wind_speed_ms.len())
     }
 
     /// Grid points, row-major over `[speed][angle]`.
@@ -541,27 +638,40 @@ impl SweepSpec {
             model: &self.model_section,
             simulation: &self.simulation,
             grid: &self.grid,
-            wind_speed_ms: &self.wind_speed_ms,
+            wind_speed_ms: self.search_range(),
+            study: self.study(),
             criteria: &self.criteria,
         }
     }
 
     /// Hash of everything that determines the results: the resolved model, simulation settings,
-    /// grid, search range, criteria, search configuration, search algorithm and program version.
-    /// Name and description are left out (renaming a sweep does not invalidate its journal).
+    /// grid and program version; for a search also the search range, criteria, search
+    /// configuration and algorithm; for a study the study winds. Name and description are left
+    /// out (renaming a sweep does not invalidate its journal), and so are a study's criteria:
+    /// every run records every criterion, so choosing other criteria reuses the journal.
     pub fn config_hash(&self) -> String {
         config_hash(&self.hash_input())
     }
 
     /// The JSON value that [`Self::config_hash`] hashes.
     pub fn hash_input(&self) -> Value {
-        json!({
-            "program_version": PROGRAM_VERSION,
-            "search_version": SEARCH_VERSION,
-            "search": self.search_config(),
-            "simulation": self.simulation,
-            "grid": self.grid,
-            "model": self.model,
-        })
+        match &self.mode {
+            SweepMode::Search(_) => json!({
+                "program_version": PROGRAM_VERSION,
+                "search_version": SEARCH_VERSION,
+                "search": self.search_config(),
+                "simulation": self.simulation,
+                "grid": self.grid,
+                "model": self.model,
+            }),
+            SweepMode::Study(study) => json!({
+                "program_version": PROGRAM_VERSION,
+                "mode": "study",
+                "study": study,
+                "simulation": self.simulation,
+                "grid": self.grid,
+                "model": self.model,
+            }),
+        }
     }
 }

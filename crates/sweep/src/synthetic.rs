@@ -9,13 +9,14 @@
 //! at −1** until L/V passes its level; wheel rise is flat until lift-off, then steep; derailment
 //! is a **step**. At low attack angles several criteria are **never reached** below 60 m/s.
 //! A small deterministic ripple (±2·10⁻⁴ in margin, below [`crate::MARGIN_NOISE`]) imitates
-//! sleeper-passing noise.
+//! sleeper-passing noise. Records look like the solver's: limits in the criterion's unit,
+//! `contact_position` as `min`/`max` (no `value`), `derailment` as 0/1 with no limit.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use xwind_solver::outcome::DerailmentMode;
+use xwind_solver::outcome::{DerailmentMode, Limit};
 use xwind_solver::{InputError, RunStatus, CRITERIA};
 
 use crate::grid::GridPoint;
@@ -46,6 +47,12 @@ impl Default for SyntheticPhysics {
     }
 }
 
+/// Contact-position band of the synthetic records, mm (SPEC §4, LMA profile).
+pub const CONTACT_BAND_MM: [f64; 2] = [-38.875, 57.0];
+
+/// Largest contact position relative to the magnitude of the smallest (synthetic shape).
+const CONTACT_MAX_RATIO: f64 = 0.2;
+
 /// Margin of a value against an upper limit.
 fn margin(value: f64, limit: f64) -> f64 {
     value / limit - 1.0
@@ -68,7 +75,24 @@ impl SyntheticPhysics {
         (x, y)
     }
 
-    /// The criterion values and margins at (V_T, α_w, U): key → (value, margin).
+    /// The limit of each synthetic criterion in its unit (`None` for `derailment`).
+    pub fn limit(key: &str) -> Option<Limit> {
+        let upper = match key {
+            "unloading" | "overturning" | "nadal" => 0.8,
+            "axle_sum" => 1.5,
+            "bogie_side" => 0.6,
+            "prudhomme" => 57.0,
+            "lv_time" => 0.05,
+            "lv_distance" => 1.5,
+            "wheel_rise" => 28.272,
+            "contact_position" => return Some(Limit::Band(CONTACT_BAND_MM)),
+            _ => return None,
+        };
+        Some(Limit::Upper(upper))
+    }
+
+    /// The criterion values and margins at (V_T, α_w, U): key → (value, margin). The value of
+    /// `contact_position` is its smallest contact position (mm, negative toward the flange).
     pub fn criteria(
         &self,
         v_kmh: f64,
@@ -114,7 +138,7 @@ impl SyntheticPhysics {
         put(
             "contact_position",
             -contact_mm,
-            margin(contact_mm, 38.875) + ripple,
+            margin(contact_mm, -CONTACT_BAND_MM[0]) + ripple,
         );
         put(
             "derailment",
@@ -133,14 +157,20 @@ impl SyntheticPhysics {
             if k == "derailment" {
                 derailed = exceeded;
             }
+            let (value, min, max) = if k == "contact_position" {
+                (None, Some(value), Some(-CONTACT_MAX_RATIO * value))
+            } else {
+                (Some(value), None, None)
+            };
             criteria.insert(
                 k.to_string(),
                 CriterionObs {
                     exceeded,
                     margin: Some(mg),
-                    value: Some(value),
-                    min: None,
-                    max: None,
+                    value,
+                    min,
+                    max,
+                    limit: SyntheticPhysics::limit(k),
                 },
             );
         }

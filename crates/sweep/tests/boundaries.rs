@@ -22,7 +22,11 @@ fn tiny_boundaries() -> Boundaries {
     )
     .unwrap();
     let read = Boundaries::read(&dir.join("boundaries.json")).unwrap();
-    assert_eq!(read, report.boundaries, "boundaries.json round-trips");
+    assert_eq!(
+        &read,
+        report.boundaries().unwrap(),
+        "boundaries.json round-trips"
+    );
     read
 }
 

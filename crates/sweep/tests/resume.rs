@@ -57,7 +57,10 @@ fn a_finished_sweep_rerun_simulates_nothing() {
     assert_eq!(again.simulations_run, 0);
     assert_eq!(again.simulations_reused, first.simulations_run);
     assert_eq!(read(&dir, "boundaries.json"), before);
-    assert_eq!(first.boundaries.totals.simulations, first.simulations_run);
+    assert_eq!(
+        first.boundaries().unwrap().totals.simulations,
+        first.simulations_run
+    );
 }
 
 #[test]
@@ -255,8 +258,11 @@ fn diverged_runs_are_recorded_never_as_numbers() {
             "a diverged run carries no values: {l}"
         );
     }
-    assert!(report.boundaries.totals.diverged_runs > 0);
-    assert_eq!(report.boundaries.totals.diverged_runs, diverged.len());
+    assert!(report.boundaries().unwrap().totals.diverged_runs > 0);
+    assert_eq!(
+        report.boundaries().unwrap().totals.diverged_runs,
+        diverged.len()
+    );
     let text = read(&dir, "boundaries.json");
     assert!(text.contains("diverged_in_bracket") || text.contains("\"diverged_winds_ms\": [\n"));
     assert!(!text.contains("NaN") && !text.contains("inf"));
@@ -345,7 +351,10 @@ fn manifest_records_sources_estimate_threads_and_version() {
     );
     assert_eq!(m["sweep"]["grid"]["vehicle_speed_kmh"][2], 350.0);
     assert_eq!(m["model"]["track"]["kind"], "rigid");
-    assert_eq!(m["config_hash"], report.boundaries.config_hash.as_str());
+    assert_eq!(
+        m["config_hash"],
+        report.boundaries().unwrap().config_hash.as_str()
+    );
     let header: serde_json::Value =
         serde_json::from_str(read(&dir, "journal.jsonl").lines().next().unwrap()).unwrap();
     assert_eq!(header["config_hash"], m["config_hash"]);

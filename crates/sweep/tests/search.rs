@@ -37,8 +37,7 @@ fn record(margins: &[(&str, f64)]) -> RunRecord {
                 exceeded: m > 0.0,
                 margin: Some(m),
                 value: Some(m + 1.0),
-                min: None,
-                max: None,
+                ..Default::default()
             },
         );
     }

@@ -81,6 +81,9 @@ fn builds_the_scenario_and_maps_the_outcome() {
     // No derailment entry in the summary: derived from the status.
     let d = rec.criterion("derailment").unwrap();
     assert_eq!((d.exceeded, d.margin), (false, Some(-1.0)));
+    // Limits are kept for reporting (study.json); the yes/no derailment has none.
+    assert_eq!(u.limit, Some(xwind_solver::outcome::Limit::Upper(0.8)));
+    assert_eq!(d.limit, None);
     assert_eq!(rec.status_word(), "completed");
 }
 

@@ -58,7 +58,10 @@ fn defaults_fill_optional_sections() {
     assert_eq!(spec.simulation.duration_s, 3.0);
     assert_eq!(spec.simulation.wind_entry_s, 0.2);
     assert_eq!(
-        (spec.wind_speed_ms.min, spec.wind_speed_ms.tolerance),
+        (
+            spec.search_range().unwrap().min,
+            spec.search_range().unwrap().tolerance
+        ),
         (0.0, 0.1)
     );
     assert_eq!(spec.criteria.len(), 11);
@@ -184,7 +187,7 @@ fn parse_errors_name_the_key_path() {
     let e = error_with(|v| {
         v.as_object_mut().unwrap().remove("wind_speed_ms");
     });
-    assert!(e.message.contains("missing field `wind_speed_ms`"), "{e}");
+    assert_key(&e, "wind_speed_ms", &["missing", "search range", "study"]);
     // JSON has no NaN; huge numbers are refused by the parser, NaN from code by validation.
     let e =
         SweepSpec::from_json(&SPEC_EXAMPLE.replace("\"max\": 60.0", "\"max\": 1e999")).unwrap_err();
