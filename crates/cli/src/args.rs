@@ -27,6 +27,17 @@ pub enum Command {
     Sweep(SweepArgs),
     /// Rank the criteria of a finished sweep by conservativeness.
     Compare(CompareArgs),
+    /// (Re)draw the figures of simulation, sweep or study directories.
+    Plot(PlotArgs),
+}
+
+/// `xwind plot`.
+#[derive(Debug, Args)]
+pub struct PlotArgs {
+    /// Directories: a simulation (`simulate --out`), a folder of simulations (overlaid), a sweep
+    /// or a study.
+    #[arg(required = true)]
+    pub dirs: Vec<PathBuf>,
 }
 
 /// `xwind sweep`.

@@ -61,5 +61,6 @@ fn run(cli: args::Cli) -> anyhow::Result<()> {
         args::Command::Bench(a) => bench::run(a),
         args::Command::Sweep(a) => sweep_cmd::run(a),
         args::Command::Compare(a) => compare_cmd::run(a),
+        args::Command::Plot(a) => plot_cmd::run(a),
     }
 }

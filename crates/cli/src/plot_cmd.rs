@@ -2,16 +2,47 @@
 
 use std::path::Path;
 
+use xwind_plot::PlotError;
 use xwind_sweep::Comparison;
 
-/// Draw every figure a directory allows (placeholder until the plot crate lands).
+use crate::args::PlotArgs;
+use crate::BadInput;
+
+fn plot_error(dir: &Path, e: PlotError) -> anyhow::Error {
+    match e {
+        PlotError::NothingToPlot(_) | PlotError::Parse { .. } | PlotError::Data { .. } => {
+            BadInput(format!("{}: {e}", dir.display())).into()
+        }
+        other => anyhow::Error::new(other).context(format!("drawing into {}", dir.display())),
+    }
+}
+
+/// Draw every figure a directory allows and print the files written.
 pub fn draw(dir: &Path) -> anyhow::Result<()> {
-    let _ = dir;
+    let files = xwind_plot::plot_dir(dir).map_err(|e| plot_error(dir, e))?;
+    for f in &files {
+        println!("  figure {}", f.display());
+    }
     Ok(())
 }
 
 /// Draw the comparison chart into `dir`.
 pub fn draw_comparison(dir: &Path, c: &Comparison) -> anyhow::Result<()> {
-    let _ = (dir, c);
+    let files = xwind_plot::comparison_chart(c, dir).map_err(|e| plot_error(dir, e))?;
+    for f in &files {
+        println!("  figure {}", f.display());
+    }
+    Ok(())
+}
+
+/// Run `xwind plot`.
+pub fn run(a: PlotArgs) -> anyhow::Result<()> {
+    for dir in &a.dirs {
+        if !dir.is_dir() {
+            return Err(BadInput(format!("{}: not a directory", dir.display())).into());
+        }
+        println!("{}:", dir.display());
+        draw(dir)?;
+    }
     Ok(())
 }

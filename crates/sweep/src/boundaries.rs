@@ -149,7 +149,7 @@ fn bound(results: &BTreeMap<String, CriticalSpeed>, key: &str) -> Bound {
         None => Bound::Unknown(format!("'{key}' was not searched")),
         Some(c) => match (c.status, c.u_cr_ms) {
             (SearchStatus::Converged | SearchStatus::ExceededAtMin, Some(u)) => Bound::At(u),
-            (SearchStatus::NotReached, _) => Bound::Beyond,
+            (SearchStatus::NotReached | SearchStatus::AboveDerailment, _) => Bound::Beyond,
             _ => Bound::Unknown(format!(
                 "'{key}' is unresolved ({})",
                 c.reason.as_deref().unwrap_or("no reason")

@@ -37,6 +37,9 @@ pub struct ComparisonRow {
     pub points_with_value: usize,
     /// Points where it was not reached below U_max.
     pub points_not_reached: usize,
+    /// Grid points where the criterion was not reached before the vehicle derailed (counted at
+    /// B_D, surplus 0).
+    pub points_above_derailment: usize,
     /// Points where it is unresolved (diverged in bracket or open).
     pub points_unresolved: usize,
     /// Points entering the surplus.
@@ -81,7 +84,7 @@ impl Comparison {
         for key in &b.criteria {
             let mut levels = Vec::new();
             let mut surplus = Vec::new();
-            let (mut with_value, mut not_reached, mut unresolved) = (0, 0, 0);
+            let (mut with_value, mut not_reached, mut unresolved, mut above) = (0, 0, 0, 0);
             for p in &b.points {
                 let Some(c) = p.criteria.get(key) else {
                     continue;
@@ -99,6 +102,15 @@ impl Comparison {
                         not_reached += 1;
                         levels.push(u_max);
                     }
+                    // Not reached before derailment: at least B_D, no surplus.
+                    (SearchStatus::AboveDerailment, _) => match p.b_d_ms {
+                        Some(d) => {
+                            above += 1;
+                            levels.push(d);
+                            surplus.push(0.0);
+                        }
+                        None => unresolved += 1,
+                    },
                     _ => unresolved += 1,
                 }
             }
@@ -106,13 +118,14 @@ impl Comparison {
                 rank: 0,
                 criterion: key.clone(),
                 mean_u_cr_ms: mean(&levels),
-                mean_is_lower_bound: not_reached > 0,
+                mean_is_lower_bound: not_reached > 0 || above > 0,
                 min_u_cr_ms: min(&levels),
                 max_u_cr_ms: max(&levels),
                 surplus_mean_ms: mean(&surplus),
                 surplus_min_ms: min(&surplus),
                 points_with_value: with_value,
                 points_not_reached: not_reached,
+                points_above_derailment: above,
                 points_unresolved: unresolved,
                 surplus_points: surplus.len(),
             });

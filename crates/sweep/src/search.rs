@@ -37,6 +37,13 @@
 //!   tolerance (*converged*, U_cr = `hi`), not exceeded at U_max, exceeded at U_min, or *diverged
 //!   in bracket* (below).
 //!
+//! **Above derailment.** A criterion not exceeded below the lowest derailing wind is not searched
+//! above it: there the vehicle has derailed (runs stop at derailment, so their criteria are cut
+//! short) and the paper's boundaries lie between B_W and B_D. It waits until the `derailment`
+//! bracket has converged and is then resolved *above derailment* (U_cr `null`, with B_D in the
+//! reason). This is the one coupling between criteria; it saves the runs a search above B_D would
+//! spend on criteria such as the L/V durations.
+//!
 //! **Unknown (diverged) runs** are walls: the search bisects the gap between `lo` and the lowest
 //! unknown wind above it (if the criterion is monotone, the lowest crossing is there or beyond the
 //! wall). If that gap closes to the tolerance with no exceedance, the criterion is *diverged in
@@ -71,6 +78,9 @@ pub const MIN_TOLERANCE_MS: f64 = 1e-3;
 /// A margin falling by more than this (normalised units, i.e. 0.1 % of the limit) as the wind
 /// rises flags the criterion as non-monotone.
 pub const MARGIN_NOISE: f64 = 1e-3;
+
+/// Key of the dynamic derailment outcome.
+const DERAILMENT: &str = "derailment";
 
 /// Margins of a yes/no outcome (`derailment`): −1 not exceeded, +1 exceeded. A bracket whose
 /// ends carry exactly these margins is bisected (they carry nothing to interpolate).
@@ -183,6 +193,9 @@ pub enum SearchStatus {
     /// A run inside the bracket diverged (or did not evaluate the criterion) and the criterion was
     /// not exceeded below it; U_cr is `null`.
     DivergedInBracket,
+    /// Not exceeded up to the derailment boundary B_D: the vehicle derails first (runs stop at
+    /// derailment), so the criterion's boundary lies in the derailment area; U_cr is `null`.
+    AboveDerailment,
 }
 
 /// A remark on a criterion's observations.
@@ -295,13 +308,15 @@ struct Ends {
     hi: Option<End>,
 }
 
-/// A criterion's plan: resolved, or the wind it would ask for.
+/// A criterion's plan: resolved, or the wind it would ask for, or waiting for the derailment
+/// boundary (a criterion not exceeded below the lowest derailing wind).
 #[derive(Debug, Clone)]
 enum Plan {
     Resolved {
         status: SearchStatus,
         unknown_at: Option<f64>,
     },
+    Waiting,
     Open {
         width: f64,
         wind: f64,
@@ -400,7 +415,7 @@ impl PointSearch {
                     method,
                     interval,
                 }),
-                Plan::Resolved { .. } => None,
+                Plan::Resolved { .. } | Plan::Waiting => None,
             })
             .collect();
         // The widest open interval (ties: the first criterion).
@@ -588,7 +603,48 @@ impl PointSearch {
         self.plan_from(i, &samples, ends)
     }
 
+    /// Index of the `derailment` criterion, if searched.
+    fn derailment_index(&self) -> Option<usize> {
+        self.states.iter().position(|s| s.key == DERAILMENT)
+    }
+
+    /// (lo, hi) winds of criterion `i`'s bracket.
+    fn result_ends(&self, i: usize) -> (Option<f64>, Option<f64>) {
+        let e = self.ends(&self.samples(i));
+        (e.lo.map(|x| x.wind), e.hi.map(|x| x.wind))
+    }
+
     fn plan_from(&self, i: usize, samples: &[Sample], ends: Ends) -> Plan {
+        // NOTE: a criterion not exceeded below the lowest derailing wind needs no runs above it:
+        // the vehicle has derailed there (runs stop at derailment) and the paper's boundaries lie
+        // between B_W and B_D. It waits for the derailment bracket and is then resolved as
+        // "above derailment".
+        if let Some(d) = self.derailment_index().filter(|&d| d != i) {
+            let d_samples = self.samples(d);
+            let d_ends = self.ends(&d_samples);
+            if let Some(dh) = d_ends.hi {
+                let exceeded_below = ends.hi.is_some_and(|h| h.wind < dh.wind);
+                if !exceeded_below {
+                    match self.plan_from(d, &d_samples, d_ends) {
+                        Plan::Resolved {
+                            status: SearchStatus::Converged,
+                            ..
+                        } => {
+                            return Plan::Resolved {
+                                status: SearchStatus::AboveDerailment,
+                                unknown_at: None,
+                            }
+                        }
+                        Plan::Open { .. } | Plan::Waiting => return Plan::Waiting,
+                        Plan::Resolved { .. } => {}
+                    }
+                }
+            }
+        }
+        self.plan_criterion(i, samples, ends)
+    }
+
+    fn plan_criterion(&self, i: usize, samples: &[Sample], ends: Ends) -> Plan {
         let cfg = &self.config;
         let (u_min, u_max, tol) = (cfg.u_min_ms, cfg.u_max_ms, cfg.tolerance_ms);
         let class_at = |u: f64| samples.iter().find(|s| s.wind == u).map(|s| s.class);
@@ -727,7 +783,7 @@ impl PointSearch {
         let ends = self.ends(&samples);
         let (status, unknown_at) = match self.plan_from(i, &samples, ends) {
             Plan::Resolved { status, unknown_at } => (status, unknown_at),
-            Plan::Open { .. } => (SearchStatus::Open, None),
+            Plan::Open { .. } | Plan::Waiting => (SearchStatus::Open, None),
         };
         let lo = ends.lo.map(|e| e.wind);
         let hi = ends.hi.map(|e| e.wind);
@@ -751,6 +807,18 @@ impl PointSearch {
                     None,
                     Some(format!(
                         "the run at U = {at} m/s diverged (or did not evaluate the criterion) inside the bracket{below}"
+                    )),
+                )
+            }
+            SearchStatus::AboveDerailment => {
+                let d = self.derailment_index().map(|d| self.result_ends(d));
+                let at = d
+                    .and_then(|(_, h)| h)
+                    .map_or(String::from("?"), |h| h.to_string());
+                (
+                    None,
+                    Some(format!(
+                        "not reached before the vehicle derails (B_D = {at} m/s): the boundary lies in the derailment area"
                     )),
                 )
             }

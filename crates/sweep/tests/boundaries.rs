@@ -89,9 +89,15 @@ fn comparison_ranks_by_mean_critical_speed() {
             .filter(|p| p.criteria[&r.criterion].status == SearchStatus::NotReached)
             .count();
         assert_eq!(r.points_not_reached, nr);
-        assert_eq!(r.mean_is_lower_bound, nr > 0);
         assert_eq!(
-            r.points_with_value + r.points_not_reached + r.points_unresolved,
+            r.mean_is_lower_bound,
+            nr > 0 || r.points_above_derailment > 0
+        );
+        assert_eq!(
+            r.points_with_value
+                + r.points_not_reached
+                + r.points_above_derailment
+                + r.points_unresolved,
             6
         );
     }

@@ -112,19 +112,31 @@ fn evaluation_count_is_pinned_on_the_physics_shaped_case() {
     let s = PointSearch::new(config(&CRITERIA, 0.0, 60.0, 0.1))
         .run_with(|u| phys.record(300.0, 90.0, u));
     let winds: Vec<f64> = s.observations().iter().map(|o| o.wind_ms).collect();
+    // 31 before criteria not exceeded below the lowest derailing wind stopped being searched
+    // above it (they are "above derailment").
     assert_eq!(
         s.runs(),
-        31,
+        27,
         "evaluation count changed (regression?): {winds:?}"
     );
     assert_eq!(winds[0], 60.0, "the search starts at U_max");
+    let d = s.results_map()["derailment"].clone();
     for (k, r) in s.results() {
-        assert_eq!(r.status, SearchStatus::Converged, "{k}");
         let truth = phys.true_critical(&k, 300.0, 90.0, 0.0, 60.0).unwrap();
-        assert!(
-            r.lo_ms.unwrap() <= truth && truth <= r.hi_ms.unwrap() + 1e-9,
-            "{k}"
-        );
+        match r.status {
+            SearchStatus::Converged => assert!(
+                r.lo_ms.unwrap() <= truth && truth <= r.hi_ms.unwrap() + 1e-9,
+                "{k}"
+            ),
+            // Roots above the derailment bracket are not searched.
+            SearchStatus::AboveDerailment => {
+                assert!(
+                    truth >= d.lo_ms.unwrap() - 1e-9,
+                    "{k}: root {truth}, B_D {d:?}"
+                )
+            }
+            other => panic!("{k}: {other:?}"),
+        }
     }
 }
 
@@ -362,6 +374,14 @@ fn terminates_on_many_random_monotone_functions() {
                     assert!(*r >= 60.0 - 1e-9, "trial {trial} {k}: root {r}")
                 }
                 SearchStatus::ExceededAtMin => assert!(*r <= u_min, "trial {trial} {k}"),
+                // Not exceeded below the lowest derailing wind: the root lies above B_D's bracket.
+                SearchStatus::AboveDerailment => {
+                    let d = &s.results_map()["derailment"];
+                    assert!(
+                        *r >= d.lo_ms.unwrap() - 1e-9,
+                        "trial {trial} {k}: root {r}, B_D {d:?}"
+                    );
+                }
                 other => panic!("trial {trial} {k}: {other:?}"),
             }
         }

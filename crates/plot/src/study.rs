@@ -1,0 +1,626 @@
+//! Parameter studies (`study.json`, schema `xwind.study/1`, paper §4.2–4.3): Fig. 10 — max ΔV/V
+//! and max Z_up vs α_w, one curve per wind speed U; Fig. 11 — the same over V_T × U, as 2-D maps
+//! with the limit contour drawn bold and as 3-D surfaces, Z_up clipped at its limit as the paper
+//! does (§4.3).
+//!
+//! The file is read as plain JSON (not the sweep crate's types) and tolerantly: the axes under
+//! `axes` (or `grid` + `study`), the criteria under `results` (or `criteria`), each with
+//! `values` (or `min`/`max`), `limit` and `unit`; the run outcomes under `outcome.status` (or
+//! `status`). `null` is a value that does not exist (diverged, not evaluable) and leaves a gap.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use plotters::prelude::*;
+use serde_json::Value;
+
+use crate::caption::{caption_height, draw_caption, draw_title, Provenance};
+use crate::contour::level_segments;
+use crate::draw::{self, legend, legend_size, LegendRow, Stroke, Swatch, Txt, H, V};
+use crate::error::PlotError;
+use crate::frame::{axes, nice_range, AxesOpts};
+use crate::maps::{colorbar, map_panel, viridis, Cell, MapPanel};
+use crate::projection::{draw_faces, shade, tick_digits, ticks, Face, View};
+use crate::style::{font, run_color, Marker, LIMIT_COLOR};
+
+/// Values `[speed][angle][wind]`; NaN where the file has `null`.
+pub type Cube = Vec<Vec<Vec<f64>>>;
+
+/// One criterion of a study.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyValues {
+    /// Unit of the values (`-` for ratios).
+    pub unit: String,
+    /// Upper limit, if the criterion has one.
+    pub limit: Option<f64>,
+    /// Allowed band `[min, max]` (contact position).
+    pub band: Option<[f64; 2]>,
+    /// Extreme value of each run (for a band criterion: empty).
+    pub values: Cube,
+    /// Smallest value of each run (band criteria).
+    pub min: Cube,
+    /// Largest value of each run (band criteria).
+    pub max: Cube,
+}
+
+/// A parameter study as read from `study.json`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StudyData {
+    /// Study name.
+    pub name: String,
+    /// `true` when the aerodynamic coefficients are an estimate.
+    pub aero_estimate: bool,
+    /// Vehicle speeds V_T, km/h.
+    pub speeds: Vec<f64>,
+    /// Attack angles α_w, degrees.
+    pub angles: Vec<f64>,
+    /// Wind speeds U, m/s.
+    pub winds: Vec<f64>,
+    /// Criteria by key.
+    pub criteria: BTreeMap<String, StudyValues>,
+    /// Run outcome `[speed][angle][wind]`: `completed`, `derailed`, `diverged` (empty if absent).
+    pub status: Vec<Vec<Vec<String>>>,
+}
+
+fn numbers(v: Option<&Value>) -> Option<Vec<f64>> {
+    v?.as_array()?.iter().map(Value::as_f64).collect()
+}
+
+fn cube(v: Option<&Value>, dims: (usize, usize, usize)) -> Result<Cube, String> {
+    let Some(v) = v else {
+        return Ok(Vec::new());
+    };
+    let err = || {
+        format!(
+            "an array [{}][{}][{}] of numbers or null",
+            dims.0, dims.1, dims.2
+        )
+    };
+    let a = v.as_array().ok_or_else(err)?;
+    if a.len() != dims.0 {
+        return Err(err());
+    }
+    a.iter()
+        .map(|s| {
+            let s = s.as_array().ok_or_else(err)?;
+            if s.len() != dims.1 {
+                return Err(err());
+            }
+            s.iter()
+                .map(|w| {
+                    let w = w.as_array().ok_or_else(err)?;
+                    if w.len() != dims.2 {
+                        return Err(err());
+                    }
+                    Ok(w.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
+                })
+                .collect()
+        })
+        .collect()
+}
+
+impl StudyData {
+    /// Parse the JSON value of a `study.json`.
+    pub fn from_value(v: &Value) -> Result<StudyData, String> {
+        let axes = v.get("axes").or_else(|| v.get("grid")).unwrap_or(v);
+        let speeds = numbers(axes.get("vehicle_speed_kmh")).ok_or("no axis 'vehicle_speed_kmh'")?;
+        let angles = numbers(axes.get("attack_angle_deg")).ok_or("no axis 'attack_angle_deg'")?;
+        let winds = numbers(axes.get("wind_speed_ms"))
+            .or_else(|| numbers(v.pointer("/study/wind_speed_ms")))
+            .ok_or("no axis 'wind_speed_ms'")?;
+        let dims = (speeds.len(), angles.len(), winds.len());
+        let results = v
+            .get("results")
+            .or_else(|| v.get("criteria").filter(|c| c.is_object()))
+            .and_then(Value::as_object)
+            .ok_or("no 'results' object")?;
+        let mut criteria = BTreeMap::new();
+        for (key, c) in results {
+            let (limit, band) = match c.get("limit") {
+                Some(Value::Number(n)) => (n.as_f64(), None),
+                Some(Value::Array(a)) if a.len() == 2 => {
+                    (None, a[0].as_f64().zip(a[1].as_f64()).map(|(a, b)| [a, b]))
+                }
+                _ => (None, None),
+            };
+            let ctx = |e: String| format!("results.{key}: {e}");
+            criteria.insert(
+                key.clone(),
+                StudyValues {
+                    unit: c
+                        .get("unit")
+                        .and_then(Value::as_str)
+                        .unwrap_or("")
+                        .to_string(),
+                    limit,
+                    band,
+                    values: cube(c.get("values"), dims).map_err(ctx)?,
+                    min: cube(c.get("min"), dims).map_err(ctx)?,
+                    max: cube(c.get("max"), dims).map_err(ctx)?,
+                },
+            );
+        }
+        let status = v
+            .pointer("/outcome/status")
+            .or_else(|| v.get("status"))
+            .and_then(Value::as_array)
+            .map(|a| {
+                a.iter()
+                    .map(|s| {
+                        s.as_array()
+                            .map(|s| {
+                                s.iter()
+                                    .map(|w| {
+                                        w.as_array()
+                                            .map(|w| {
+                                                w.iter()
+                                                    .map(|x| {
+                                                        x.as_str()
+                                                            .or_else(|| {
+                                                                x.get("status")
+                                                                    .and_then(Value::as_str)
+                                                            })
+                                                            .unwrap_or("")
+                                                            .to_string()
+                                                    })
+                                                    .collect()
+                                            })
+                                            .unwrap_or_default()
+                                    })
+                                    .collect()
+                            })
+                            .unwrap_or_default()
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        Ok(StudyData {
+            name: v
+                .get("name")
+                .and_then(Value::as_str)
+                .unwrap_or("study")
+                .to_string(),
+            aero_estimate: v
+                .get("aero_estimate")
+                .and_then(Value::as_bool)
+                .unwrap_or(false),
+            speeds,
+            angles,
+            winds,
+            criteria,
+            status,
+        })
+    }
+
+    /// Read a `study.json` file.
+    pub fn read(path: &Path) -> Result<StudyData, PlotError> {
+        let text = std::fs::read_to_string(path).map_err(|e| PlotError::io(path, e))?;
+        let v: Value =
+            serde_json::from_str(&text).map_err(|e| PlotError::parse(path, e.to_string()))?;
+        StudyData::from_value(&v).map_err(|m| PlotError::parse(path, m))
+    }
+
+    fn value(&self, key: &str, s: usize, a: usize, w: usize) -> f64 {
+        self.criteria
+            .get(key)
+            .and_then(|c| c.values.get(s)?.get(a)?.get(w).copied())
+            .unwrap_or(f64::NAN)
+    }
+
+    fn status_of(&self, s: usize, a: usize, w: usize) -> &str {
+        self.status
+            .get(s)
+            .and_then(|x| x.get(a))
+            .and_then(|x| x.get(w))
+            .map_or("", String::as_str)
+    }
+
+    fn limit(&self, key: &str, default: f64) -> (f64, bool) {
+        match self.criteria.get(key).and_then(|c| c.limit) {
+            Some(l) => (l, true),
+            None => (default, false),
+        }
+    }
+}
+
+/// Z_up limit of the paper (LMA profile), mm: used only when study.json states none.
+const ZUP_DEFAULT_MM: f64 = 28.272;
+/// ΔV/V limit of the paper: used only when study.json states none.
+const UNLOADING_DEFAULT: f64 = 0.8;
+
+/// Fig. 10: max ΔV/V (a) and max Z_up (b) vs α_w, one curve per wind speed, at speed index
+/// `speed`, with the limit lines. Writes `fig10_vs_angle.svg` (`_at_<V>kmh` appended when the
+/// study has several speeds).
+pub fn fig10_study_angle(
+    st: &StudyData,
+    speed: usize,
+    prov: &Provenance,
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    if st.angles.len() < 2 || speed >= st.speeds.len() {
+        return Err(PlotError::data(
+            "Fig. 10",
+            "needs at least two attack angles",
+        ));
+    }
+    for k in ["unloading", "wheel_rise"] {
+        if !st.criteria.contains_key(k) {
+            return Err(PlotError::data(
+                "Fig. 10",
+                format!("the study has no '{k}'"),
+            ));
+        }
+    }
+    let (lim_u, known_u) = st.limit("unloading", UNLOADING_DEFAULT);
+    let (lim_z, known_z) = st.limit("wheel_rise", ZUP_DEFAULT_MM);
+    let file = if st.speeds.len() > 1 {
+        format!(
+            "fig10_vs_angle_at_{}kmh.svg",
+            draw::num(st.speeds[speed], 1)
+        )
+    } else {
+        "fig10_vs_angle.svg".to_string()
+    };
+    let mut rows: Vec<LegendRow> = st
+        .winds
+        .iter()
+        .enumerate()
+        .map(|(w, u)| {
+            LegendRow::new(
+                Swatch::Line(
+                    Stroke::solid(run_color(w), 2),
+                    Some((Marker::Circle, run_color(w), true)),
+                ),
+                format!("U = {} m/s", draw::num(*u, 2)),
+            )
+        })
+        .collect();
+    rows.push(LegendRow::new(Swatch::None, ""));
+    rows.push(LegendRow::new(
+        Swatch::Line(Stroke::solid(LIMIT_COLOR, 2), None),
+        "limit",
+    ));
+    let any_derailed = (0..st.angles.len())
+        .any(|a| (0..st.winds.len()).any(|w| st.status_of(speed, a, w) == "derailed"));
+    if any_derailed {
+        rows.push(LegendRow::new(
+            Swatch::Marker(Marker::Star, RGBColor(0x33, 0x33, 0x33), true),
+            "run derailed",
+        ));
+    }
+    let (lw, _) = legend_size(&rows);
+    let mut notes = vec![
+        "Largest value over all wheels and the whole run; a derailed run's values end at the derailment; a gap: run diverged.".to_string(),
+    ];
+    if !known_u || !known_z {
+        notes.push(format!(
+            "Limits not stated in study.json; the paper's are drawn (ΔV/V = {}, Z_{{up}} = {} mm).",
+            draw::num(UNLOADING_DEFAULT, 2),
+            draw::num(ZUP_DEFAULT_MM, 3)
+        ));
+    }
+    let (fw, fh) = (1000u32, 760u32);
+    let path = out_dir.join(file);
+    let title = format!(
+        "Effect of the wind attack angle — V_{{T}} = {} km/h",
+        draw::num(st.speeds[speed], 1)
+    );
+    let p = draw::render(&path, (fw, fh), |area| {
+        draw_title(area, &title)?;
+        let bottom = fh as i32 - caption_height(&notes, prov);
+        let right = fw as i32 - lw as i32 - 24;
+        let top = 46;
+        let ph = (bottom - top) / 2;
+        let x_pad = (st.angles[st.angles.len() - 1] - st.angles[0]) * 0.03;
+        let xr = (st.angles[0] - x_pad, st.angles[st.angles.len() - 1] + x_pad);
+        for (k, (key, ylabel, lim, ptitle)) in [
+            (
+                "unloading",
+                "max ΔV/V",
+                lim_u,
+                "(a) wheel unloading ratio ΔV/V",
+            ),
+            (
+                "wheel_rise",
+                "max Z_{up} (mm)",
+                lim_z,
+                "(b) wheel rise Z_{up}",
+            ),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let vals: Vec<f64> = (0..st.angles.len())
+                .flat_map(|a| (0..st.winds.len()).map(move |w| (a, w)))
+                .map(|(a, w)| st.value(key, speed, a, w))
+                .collect();
+            let y = nice_range(vals, &[0.0, lim], 0.05);
+            let last = k == 1;
+            let mut o = AxesOpts::new(
+                if last {
+                    "wind attack angle α_{w} (deg)"
+                } else {
+                    ""
+                },
+                ylabel,
+            );
+            o.x_ticks = st.angles.len().clamp(4, 10);
+            if !last {
+                o.x_label_area = 34;
+            }
+            let k = k as i32;
+            let f = axes(
+                area,
+                (0, top + k * ph + 26, right, top + (k + 1) * ph),
+                xr,
+                y,
+                &o,
+            )?;
+            f.title(area, ptitle)?;
+            f.hline(area, lim, Stroke::solid(LIMIT_COLOR, 2))?;
+            f.hline_label(
+                area,
+                lim,
+                &format!("limit {}", draw::num(lim, 3)),
+                LIMIT_COLOR,
+            )?;
+            for w in 0..st.winds.len() {
+                let pts: Vec<(f64, f64)> = (0..st.angles.len())
+                    .map(|a| (st.angles[a], st.value(key, speed, a, w)))
+                    .collect();
+                f.line(area, &pts, Stroke::solid(run_color(w), 2))?;
+                for (a, p) in pts.iter().enumerate() {
+                    let derailed = st.status_of(speed, a, w) == "derailed";
+                    let m = if derailed {
+                        Marker::Star
+                    } else {
+                        Marker::Circle
+                    };
+                    f.marker(area, *p, 0.0, m, run_color(w), true)?;
+                }
+            }
+        }
+        legend(area, (right + 12, top + 26), &rows)?;
+        draw_caption(area, fh as i32, &notes, prov)
+    })?;
+    Ok(vec![p])
+}
+
+/// Fig. 11: max ΔV/V (a) and max Z_up (b) over V_T × U at angle index `angle`: 2-D maps with the
+/// values and the limit contour in bold (`fig11_maps.svg`), and 3-D surfaces with the limit
+/// contour (`fig11_surfaces.svg`); `_at_<α>deg` appended when the study has several angles. Z_up
+/// is clipped at its limit, as in the paper's Fig. 11b (the caption says so).
+pub fn fig11_study_speed_wind(
+    st: &StudyData,
+    angle: usize,
+    prov: &Provenance,
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    if st.speeds.len() < 2 || st.winds.len() < 2 || angle >= st.angles.len() {
+        return Err(PlotError::data(
+            "Fig. 11",
+            "needs at least two vehicle speeds and two wind speeds",
+        ));
+    }
+    for k in ["unloading", "wheel_rise"] {
+        if !st.criteria.contains_key(k) {
+            return Err(PlotError::data(
+                "Fig. 11",
+                format!("the study has no '{k}'"),
+            ));
+        }
+    }
+    let (lim_u, _) = st.limit("unloading", UNLOADING_DEFAULT);
+    let (lim_z, known_z) = st.limit("wheel_rise", ZUP_DEFAULT_MM);
+    let suffix = if st.angles.len() > 1 {
+        format!("_at_{}deg", draw::num(st.angles[angle], 1))
+    } else {
+        String::new()
+    };
+    let raw = |key: &str| -> Vec<Vec<f64>> {
+        (0..st.speeds.len())
+            .map(|s| {
+                (0..st.winds.len())
+                    .map(|w| st.value(key, s, angle, w))
+                    .collect()
+            })
+            .collect()
+    };
+    let du = raw("unloading");
+    let zu = raw("wheel_rise");
+    let zc: Vec<Vec<f64>> = zu
+        .iter()
+        .map(|r| r.iter().map(|v| v.min(lim_z)).collect())
+        .collect();
+    let clip_note = format!(
+        "Z_{{up}} clipped at its limit {} mm{} (flat top), as in the paper's Fig. 11b; bold red line: the limit contour (ΔV/V = {}, Z_{{up}} = limit).",
+        draw::num(lim_z, 3),
+        if known_z { "" } else { " (the paper's; study.json states none)" },
+        draw::num(lim_u, 2)
+    );
+    let notes = vec![
+        clip_note,
+        "Values: largest over all wheels and the whole run; a blank cell: run diverged."
+            .to_string(),
+    ];
+    let title = format!(
+        "Effect of vehicle speed and wind speed — α_{{w}} = {}°",
+        draw::num(st.angles[angle], 1)
+    );
+    let mut out = Vec::new();
+
+    // 2-D maps.
+    let cells = |z: &[Vec<f64>], digits: usize, clip: Option<f64>| -> Vec<Vec<Cell>> {
+        z.iter()
+            .map(|r| {
+                r.iter()
+                    .map(|v| Cell {
+                        value: *v,
+                        label: match clip {
+                            Some(l) if *v >= l => format!("≥{}", draw::num(l, 1)),
+                            _ if v.is_finite() => draw::num(*v, digits),
+                            _ => String::new(),
+                        },
+                        fill: WHITE,
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    let range = |z: &[Vec<f64>], lo: f64, hi: f64| {
+        let r = nice_range(z.iter().flatten().copied(), &[lo, hi], 0.0);
+        (r.0.max(lo.min(r.0)), r.1)
+    };
+    let ru = range(&du, 0.0, lim_u.max(1.0));
+    let rz = (0.0, lim_z);
+    let x_label = "vehicle speed V_{T} (km/h)";
+    let y_label = "wind speed U (m/s)";
+    let pa = MapPanel {
+        title: "(a) max ΔV/V".into(),
+        x_label,
+        y_label,
+        xs: &st.speeds,
+        ys: &st.winds,
+        cells: cells(&du, 2, None),
+        contour: Some((lim_u, du.clone(), "limit".into())),
+    };
+    let pb = MapPanel {
+        title: "(b) max Z_{up} (mm), clipped at the limit".into(),
+        x_label,
+        y_label,
+        xs: &st.speeds,
+        ys: &st.winds,
+        cells: cells(&zc, 1, Some(lim_z)),
+        contour: Some((lim_z, zu.clone(), "limit".into())),
+    };
+    let (fw, fh) = (1000u32, 900u32);
+    out.push(draw::render(
+        &out_dir.join(format!("fig11_maps{suffix}.svg")),
+        (fw, fh),
+        |area| {
+            draw_title(area, &title)?;
+            let bottom = fh as i32 - caption_height(&notes, prov);
+            let top = 46;
+            let ph = (bottom - top) / 2;
+            map_panel(area, (0, top + 26, 840, top + ph), &pa, ru)?;
+            colorbar(area, (870, top + 60, 890, top + ph - 70), ru, "ΔV/V")?;
+            map_panel(area, (0, top + ph + 26, 840, top + 2 * ph), &pb, rz)?;
+            colorbar(
+                area,
+                (870, top + ph + 60, 890, top + 2 * ph - 70),
+                rz,
+                "Z_{up} (mm)",
+            )?;
+            draw_caption(area, fh as i32, &notes, prov)
+        },
+    )?);
+
+    // 3-D surfaces.
+    let (fw, fh) = (1000u32, 600u32);
+    out.push(draw::render(
+        &out_dir.join(format!("fig11_surfaces{suffix}.svg")),
+        (fw, fh),
+        |area| {
+            draw_title(area, &title)?;
+            let bottom = (fh as i32 - caption_height(&notes, prov)) as f64;
+            for (k, (z_draw, z_raw, lim, zr, ztitle, ptitle)) in [
+                (&du, &du, lim_u, ru, "max ΔV/V", "(a) max ΔV/V"),
+                (
+                    &zc,
+                    &zu,
+                    lim_z,
+                    rz,
+                    "max Z_{up} (mm)",
+                    "(b) max Z_{up}, clipped at the limit",
+                ),
+            ]
+            .into_iter()
+            .enumerate()
+            {
+                let x0 = 500.0 * k as f64;
+                Txt::new(ptitle, font::PANEL)
+                    .anchor(H::Left, V::Top)
+                    .draw(area, (x0 as i32 + 14, 42))?;
+                let view = View::fit(
+                    [
+                        (st.speeds[0], st.speeds[st.speeds.len() - 1]),
+                        (st.winds[0], st.winds[st.winds.len() - 1]),
+                        zr,
+                    ],
+                    35.0,
+                    24.0,
+                    (x0, 64.0, x0 + 500.0, bottom),
+                    (92.0, 10.0, 58.0, 62.0),
+                );
+                let tk = [
+                    ticks(view.ranges()[0], 4),
+                    ticks(view.ranges()[1], 4),
+                    ticks(zr, 5),
+                ];
+                let dg = [
+                    tick_digits(&tk[0]),
+                    tick_digits(&tk[1]),
+                    tick_digits(&tk[2]),
+                ];
+                view.draw_box(area, ["V_{T} (km/h)", "U (m/s)", ztitle], tk, dg)?;
+                let mut faces = Vec::new();
+                let span = (zr.1 - zr.0).max(1e-12);
+                for i in 0..st.speeds.len() - 1 {
+                    for j in 0..st.winds.len() - 1 {
+                        let c = [
+                            [st.speeds[i], st.winds[j], z_draw[i][j]],
+                            [st.speeds[i + 1], st.winds[j], z_draw[i + 1][j]],
+                            [st.speeds[i + 1], st.winds[j + 1], z_draw[i + 1][j + 1]],
+                            [st.speeds[i], st.winds[j + 1], z_draw[i][j + 1]],
+                        ];
+                        if c.iter().any(|p| !p[2].is_finite()) {
+                            continue;
+                        }
+                        let mean = c.iter().map(|p| p[2]).sum::<f64>() / 4.0;
+                        let base = viridis((mean - zr.0) / span);
+                        faces.push(Face {
+                            corners: c.to_vec(),
+                            fill: shade(&view, &c, base).to_rgba(),
+                            edge: RGBColor(0x30, 0x30, 0x30).mix(0.5),
+                            dashed: false,
+                        });
+                    }
+                }
+                draw_faces(area, &view, &mut faces)?;
+                for (a, b) in level_segments(&st.speeds, &st.winds, z_raw, lim) {
+                    let pa = view.px([a.0, a.1, lim.min(zr.1)]);
+                    let pb = view.px([b.0, b.1, lim.min(zr.1)]);
+                    draw::polyline(area, &[pa, pb], Stroke::solid(WHITE, 6))?;
+                    draw::polyline(area, &[pa, pb], Stroke::solid(LIMIT_COLOR, 4))?;
+                }
+            }
+            draw_caption(area, fh as i32, &notes, prov)
+        },
+    )?);
+    Ok(out)
+}
+
+/// Every study figure the axes allow: Fig. 10 for each vehicle speed when there are several
+/// angles, Fig. 11 for each angle when there are several speeds and winds.
+pub fn plot_study(
+    st: &StudyData,
+    prov: &Provenance,
+    out_dir: &Path,
+) -> Result<Vec<PathBuf>, PlotError> {
+    let mut out = Vec::new();
+    let has = st.criteria.contains_key("unloading") && st.criteria.contains_key("wheel_rise");
+    if !has {
+        return Ok(out);
+    }
+    if st.angles.len() >= 2 {
+        for s in 0..st.speeds.len() {
+            out.extend(fig10_study_angle(st, s, prov, out_dir)?);
+        }
+    }
+    if st.speeds.len() >= 2 && st.winds.len() >= 2 {
+        for a in 0..st.angles.len() {
+            out.extend(fig11_study_speed_wind(st, a, prov, out_dir)?);
+        }
+    }
+    Ok(out)
+}
