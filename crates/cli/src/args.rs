@@ -29,6 +29,28 @@ pub enum Command {
     Compare(CompareArgs),
     /// (Re)draw the figures of simulation, sweep or study directories.
     Plot(PlotArgs),
+    /// Run the paper's studies (Figs. 6–13) into results/paper/ and compare with its findings.
+    Reproduce(ReproduceArgs),
+}
+
+/// `xwind reproduce`.
+#[derive(Debug, Args)]
+pub struct ReproduceArgs {
+    /// Coarse version (3 grid values per axis, 1 m/s tolerance) into results/paper-quick/.
+    #[arg(long)]
+    pub quick: bool,
+    /// Output directory (default results/paper or results/paper-quick).
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// Worker threads (default: one per CPU).
+    #[arg(long, default_value_t = 0)]
+    pub jobs: usize,
+    /// Start every sweep over instead of resuming.
+    #[arg(long)]
+    pub fresh: bool,
+    /// No progress bars.
+    #[arg(long)]
+    pub quiet: bool,
 }
 
 /// `xwind plot`.
@@ -149,4 +171,7 @@ pub struct BenchArgs {
     /// Simulated time after the wind entry per run, s (default: the full 3 s scenario).
     #[arg(long, default_value_t = 3.0)]
     pub duration_s: f64,
+    /// Leave out the sweep part (sweeps/quick.json).
+    #[arg(long)]
+    pub no_sweep: bool,
 }

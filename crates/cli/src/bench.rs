@@ -1,5 +1,6 @@
 //! `xwind bench` (SPEC §9): real-time factor of the default 300 km/h, 90°, 20 m/s run on one thread,
-//! on the ballasted and the rigid track, printed as one JSON object.
+//! on the ballasted and the rigid track, and the wall time and simulations per grid point of
+//! `sweeps/quick.json`, printed as one JSON object.
 
 use serde_json::json;
 use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
@@ -21,14 +22,57 @@ fn one(kind: TrackKind, duration: f64) -> anyhow::Result<serde_json::Value> {
     )
 }
 
+/// The sweep part: `sweeps/quick.json` (embedded), from scratch in a temporary directory, on all
+/// cores.
+fn sweep() -> anyhow::Result<serde_json::Value> {
+    let file = xwind_sweep::SweepFile::from_json(include_str!("../../../sweeps/quick.json"))
+        .map_err(|e| anyhow::anyhow!("built-in quick.json: {e}"))?;
+    let spec = xwind_sweep::SweepSpec::from_file(file, None)
+        .map_err(|e| anyhow::anyhow!("built-in quick.json: {e}"))?;
+    let dir = std::env::temp_dir().join(format!("xwind-bench-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let sim = xwind_sweep::SolverSimulator::new(
+        spec.model.clone(),
+        spec.simulation.clone(),
+        xwind_solver::simulate,
+    );
+    let options = xwind_sweep::RunOptions {
+        out_dir: dir.clone(),
+        jobs: 0,
+        fresh: true,
+        cancel: None,
+    };
+    let clock = std::time::Instant::now();
+    let report = xwind_sweep::run_sweep(&spec, &sim, &options, &xwind_sweep::NoObserver)?;
+    let wall = clock.elapsed().as_secs_f64();
+    let _ = std::fs::remove_dir_all(&dir);
+    let b = report
+        .boundaries()
+        .ok_or_else(|| anyhow::anyhow!("quick.json is a search"))?;
+    Ok(json!({
+        "file": "sweeps/quick.json",
+        "wall_s": wall,
+        "threads": report.manifest.run.threads,
+        "simulations": b.totals.simulations,
+        "simulations_per_point_mean": b.totals.simulations_per_point_mean,
+        "simulations_per_point_max": b.totals.simulations_per_point_max,
+    }))
+}
+
 /// Run the benchmark.
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let ballasted = one(TrackKind::Ballasted, a.duration_s)?;
     let rigid = one(TrackKind::Rigid, a.duration_s)?;
+    let sweep = if a.no_sweep {
+        serde_json::Value::Null
+    } else {
+        sweep()?
+    };
     let v = json!({
         "scenario": { "vehicle_speed_kmh": 300.0, "wind_speed_ms": 20.0, "attack_angle_deg": 90.0, "duration_s": a.duration_s, "dt_s": 1e-4 },
         "ballasted": ballasted,
         "rigid": rigid,
+        "sweep": sweep,
     });
     println!("{}", serde_json::to_string(&v)?);
     Ok(())

@@ -9,6 +9,7 @@ mod compare_cmd;
 mod model_io;
 mod output;
 mod plot_cmd;
+mod reproduce_cmd;
 mod simulate_cmd;
 mod sweep_cmd;
 
@@ -62,5 +63,6 @@ fn run(cli: args::Cli) -> anyhow::Result<()> {
         args::Command::Sweep(a) => sweep_cmd::run(a),
         args::Command::Compare(a) => compare_cmd::run(a),
         args::Command::Plot(a) => plot_cmd::run(a),
+        args::Command::Reproduce(a) => reproduce_cmd::run(a),
     }
 }

@@ -192,27 +192,30 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
     println!("  wrote {}", out.display());
 }
 
-/// Run `xwind sweep`.
-pub fn run(a: SweepArgs) -> anyhow::Result<()> {
-    let spec = load_spec(&a.file)?;
-    preflight(&spec, &a.file)?;
-    let out: PathBuf = a
-        .out
-        .clone()
-        .unwrap_or_else(|| Path::new("results").join(&spec.name));
+/// Run a validated sweep into `out` with progress bars; prints the report, draws the figures.
+pub fn run_spec(
+    spec: &SweepSpec,
+    source: &Path,
+    out: &Path,
+    jobs: usize,
+    fresh: bool,
+    quiet: bool,
+    plot: bool,
+) -> anyhow::Result<SweepReport> {
+    preflight(spec, source)?;
     let sim = SolverSimulator::new(
         spec.model.clone(),
         spec.simulation.clone(),
         xwind_solver::simulate,
     );
-    let bars = Bars::new(spec.points().len(), spec.simulations_total(), a.quiet);
+    let bars = Bars::new(spec.points().len(), spec.simulations_total(), quiet);
     let options = RunOptions {
-        out_dir: out.clone(),
-        jobs: a.jobs,
-        fresh: a.fresh,
+        out_dir: out.to_path_buf(),
+        jobs,
+        fresh,
         cancel: None,
     };
-    let report = match run_sweep(&spec, &sim, &options, &bars) {
+    let report = match run_sweep(spec, &sim, &options, &bars) {
         Ok(r) => r,
         Err(e @ (SweepError::Spec(_) | SweepError::JournalMismatch { .. })) => {
             return Err(BadInput(e.to_string()).into())
@@ -224,9 +227,19 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     for w in &report.warnings {
         eprintln!("xwind: warning: {w}");
     }
-    print_report(&spec, &report, &out);
-    if !a.no_plot {
-        crate::plot_cmd::draw(&out)?;
+    print_report(spec, &report, out);
+    if plot {
+        crate::plot_cmd::draw(out)?;
     }
-    Ok(())
+    Ok(report)
+}
+
+/// Run `xwind sweep`.
+pub fn run(a: SweepArgs) -> anyhow::Result<()> {
+    let spec = load_spec(&a.file)?;
+    let out: PathBuf = a
+        .out
+        .clone()
+        .unwrap_or_else(|| Path::new("results").join(&spec.name));
+    run_spec(&spec, &a.file, &out, a.jobs, a.fresh, a.quiet, !a.no_plot).map(|_| ())
 }

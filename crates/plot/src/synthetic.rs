@@ -175,6 +175,12 @@ pub fn run(vehicle_speed_kmh: f64, wind_speed_ms: f64, attack_angle_deg: f64) ->
     criteria.insert("wheel_rise".to_string(), crit(max_rise, 28.272, "mm"));
     let summary = Summary {
         scenario,
+        model: xwind_solver::outcome::ModelNote {
+            name: "synthetic".to_string(),
+            vehicle: "CRH380A_v6".to_string(),
+            track_set: "synthetic".to_string(),
+            profiles: "LMA on CHN60".to_string(),
+        },
         track: "ballasted".to_string(),
         outcome,
         static_loads: StaticReport {

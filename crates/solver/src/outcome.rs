@@ -152,6 +152,8 @@ pub struct StaticReport {
 pub struct Summary {
     /// The scenario that was run.
     pub scenario: Scenario,
+    /// Which model was run.
+    pub model: ModelNote,
     /// Track kind (`ballasted` or `rigid`).
     pub track: String,
     /// How the run ended.
@@ -169,6 +171,19 @@ pub struct Summary {
     pub run: RunStats,
     /// Aerodynamic coefficient set and whether it is an estimate.
     pub aero: AeroNote,
+}
+
+/// Which model a run used (names only; `xwind model show` prints the data).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModelNote {
+    /// Model name.
+    pub name: String,
+    /// Vehicle parameter set.
+    pub vehicle: String,
+    /// Track parameter set.
+    pub track_set: String,
+    /// Wheel and rail profiles.
+    pub profiles: String,
 }
 
 /// Which aerodynamic coefficients were used.

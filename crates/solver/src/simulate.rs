@@ -14,8 +14,8 @@ use crate::error::InputError;
 use crate::integrator::{Dynamics, Zhai};
 use crate::model::{Model, TrackKind};
 use crate::outcome::{
-    AeroNote, CriterionResult, DerailmentReport, History, Limit, Outcome, Peaks, RunStats,
-    RunStatus, StaticReport, Summary,
+    AeroNote, CriterionResult, DerailmentReport, History, Limit, ModelNote, Outcome, Peaks,
+    RunStats, RunStatus, StaticReport, Summary,
 };
 use crate::profiles;
 use crate::scenario::{Options, Scenario};
@@ -362,6 +362,16 @@ pub fn simulate(
     let simulated = st.t;
     let summary = Summary {
         scenario: scenario.clone(),
+        model: ModelNote {
+            name: model.name.clone(),
+            vehicle: model.vehicle.name.clone(),
+            track_set: model.track.name.clone(),
+            profiles: format!(
+                "{} on {}",
+                model.contact.wheel_profile.name(),
+                model.contact.rail_profile.name()
+            ),
+        },
         track: model.track.kind.to_string(),
         outcome: status,
         static_loads: StaticReport {
