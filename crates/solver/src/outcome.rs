@@ -152,7 +152,8 @@ pub struct StaticReport {
 pub struct Summary {
     /// The scenario that was run.
     pub scenario: Scenario,
-    /// Which model was run.
+    /// Which model was run (absent in files written before it was added).
+    #[serde(default)]
     pub model: ModelNote,
     /// Track kind (`ballasted` or `rigid`).
     pub track: String,
@@ -174,7 +175,7 @@ pub struct Summary {
 }
 
 /// Which model a run used (names only; `xwind model show` prints the data).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct ModelNote {
     /// Model name.
     pub name: String,
