@@ -231,3 +231,24 @@ fn tracking_the_contact_between_scans_matches_scanning_every_step() {
         }
     }
 }
+
+#[test]
+fn no_wind_gives_no_lateral_wheel_force_on_the_ballasted_track() {
+    // Regression: with the rail roll rate in the creepages, the light rail-roll modes rang at the
+    // time step's Nyquist frequency and a rectified creep force of ≈ 14 kN pushed every wheel
+    // outward at zero wind (L/V ≈ 0.26). Without wind the lateral wheel forces are the small
+    // static components of the normal force (≈ 0.4 kN).
+    let (s, _) = run(
+        TrackKind::Ballasted,
+        scenario(0.0, 90.0, 0.3),
+        Options::default(),
+    );
+    let nadal = s.criteria["nadal"].value.unwrap();
+    let axle = s.criteria["axle_sum"].value.unwrap();
+    assert!(
+        nadal < 0.02 && axle < 0.04,
+        "L/V {nadal}, axle sum {axle} without wind"
+    );
+    // Sleeper passing gives a small ripple of the wheel loads only.
+    assert!(s.criteria["unloading"].value.unwrap() < 0.03);
+}

@@ -221,7 +221,6 @@ impl WheelRail {
             m.spin * axle[1],
             m.spin * axle[2] + m.vyaw,
         ];
-        let omega_rail = [rail.vroll, 0.0, 0.0];
         let tc = g.rail.torsion_centre_m;
         let (tcy, tcz) = (tc.0 + rail.y, tc.1 + rail.z);
         for (k, gp) in pts[..n].iter().enumerate() {
@@ -241,13 +240,18 @@ impl WheelRail {
                 let rel = gp.r;
                 let wr = cross(omega, rel);
                 let vw = [speed + wr[0], m.vy + wr[1], m.vz + wr[2]];
-                let vr = [
-                    0.0,
-                    rail.vy - rail.vroll * (gp.p[2] - tcz),
-                    rail.vz + rail.vroll * (gp.p[1] - tcy),
-                ];
+                // NOTE: the rail's material velocity at the contact point is its section's
+                // translation; its roll rate is left out of the creepages. Through the creep
+                // forces' lever about the torsion centre (≈ 0.1 m) the roll rate would act as a
+                // damper of ≈ f22·h²/V on the light rail-roll modes (c/I ≈ 10⁴ 1/s), beyond what the
+                // explicit integrator carries at Δt = 1e-4 s: the rail roll then rings at the
+                // step's Nyquist frequency and the saturated creep force it rectifies (≈ 14 kN per
+                // wheel at zero wind) is spurious. Its physical share is negligible: material roll
+                // rates under a wheel are ≈ 10⁻² rad/s, i.e. ≈ 1 mm/s at the head, a creepage of
+                // ≈ 10⁻⁵.
+                let vr = [0.0, rail.vy, rail.vz];
                 let dv = [vw[0] - vr[0], vw[1] - vr[1], vw[2] - vr[2]];
-                let dw = [omega[0] - omega_rail[0], omega[1], omega[2]];
+                let dw = omega;
                 let v = speed.max(1e-3);
                 let xi = [dot(dv, t1) / v, dot(dv, t2) / v, dot(dw, kax) / v];
                 // Hertz ellipse from the principal curvature sums at the point.
