@@ -252,3 +252,66 @@ fn no_wind_gives_no_lateral_wheel_force_on_the_ballasted_track() {
     // Sleeper passing gives a small ripple of the wheel loads only.
     assert!(s.criteria["unloading"].value.unwrap() < 0.03);
 }
+
+#[test]
+fn steady_wheel_loads_satisfy_the_quasi_static_roll_moment_balance() {
+    // SPEC §8: after the transient, the wheel loads agree with a quasi-static moment balance of the
+    // same vehicle. About the track centre line at rail level (x axis), in the mean over the
+    // oscillation, the contact forces balance the aerodynamic roll moment about that point and the
+    // gravity moment of the laterally displaced centres of mass:
+    //   Σ_wheels p_y·P = M_x,O + g·Σ_k m_k·y_k   (− Σ p_z·Q, negligible: contacts at rail level).
+    let model = Model::default_model().with_track(TrackKind::Rigid);
+    let sc = scenario(15.0, 90.0, 6.0);
+    let opt = Options {
+        history_interval_s: Some(2e-3),
+        ..Options::default()
+    };
+    let out = simulate(&model, &sc, &opt).unwrap();
+    let h = out.history.unwrap();
+    let col = |n: &str| h.series(n).unwrap();
+    let t = col("time_s");
+    let sel: Vec<usize> = (0..t.len()).filter(|&i| t[i] >= 3.2).collect();
+    let mean = |v: &[f64]| sel.iter().map(|&i| v[i]).sum::<f64>() / sel.len() as f64;
+    let v = &model.vehicle;
+    let s0 =
+        v.wheelset_geometry.half_back_to_back_m + v.wheelset_geometry.rolling_circle_from_back_m;
+    // Contact moment Σ p_y·P with p_y = Y_w ± (s0 + y_con) (N·m).
+    let mut contact = vec![0.0; t.len()];
+    for w in 1..=4 {
+        let yw = col(&format!("ws{w}_y_mm"));
+        for (side, sign) in [("L", -1.0), ("R", 1.0)] {
+            let p = col(&format!("w{w}{side}_P_kN"));
+            let yc = col(&format!("w{w}{side}_ycon_mm"));
+            for i in 0..t.len() {
+                let py = yw[i] * 1e-3 + sign * (s0 + yc[i] * 1e-3);
+                contact[i] += py * p[i] * 1e3;
+            }
+        }
+    }
+    // Aerodynamic roll moment about O from the applied loads about G: M_O = M_G + d·F_y.
+    let d = v.carbody.cog_height_m - model.aero.moment_reference_height_m;
+    let (fy, mx) = (col("aero_Fy_kN"), col("aero_Mx_kNm"));
+    let mut rhs = vec![0.0; t.len()];
+    let bodies = [
+        ("carbody", v.carbody.mass_kg),
+        ("bogie1", v.bogie.mass_kg),
+        ("bogie2", v.bogie.mass_kg),
+    ];
+    let ys: Vec<(Vec<f64>, f64)> = bodies
+        .iter()
+        .map(|(n, m)| (col(&format!("{n}_y_mm")), *m))
+        .chain((1..=4).map(|w| (col(&format!("ws{w}_y_mm")), v.wheelset.mass_kg)))
+        .collect();
+    for i in 0..t.len() {
+        let gravity: f64 = ys.iter().map(|(y, m)| m * 9.81 * y[i] * 1e-3).sum();
+        rhs[i] = (mx[i] + d * fy[i]) * 1e3 + gravity;
+    }
+    let (l, r) = (mean(&contact), mean(&rhs));
+    println!(
+        "Σ p_y·P = {:.1} kN·m, M_x,O + g Σ m y = {:.1} kN·m",
+        l / 1e3,
+        r / 1e3
+    );
+    assert!(r > 50e3, "a real roll moment ({r} N·m)");
+    assert!((l - r).abs() / r < 0.02, "moment balance: {l} vs {r}");
+}

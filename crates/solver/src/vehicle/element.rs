@@ -87,6 +87,65 @@ pub struct Element {
     pub law: Law,
     /// Index of the auxiliary state (series dampers only).
     pub aux: Option<usize>,
+    /// Load transfer of a vertical preload across the element's lateral and longitudinal relative
+    /// displacement (the P-Δ couple), for preloaded vertical elements.
+    pub p_delta: Option<PDelta>,
+}
+
+/// Second-order (geometric) moments of a vertical element carrying the static load `load` from an
+/// upper body A to a lower body B.
+///
+/// NOTE: the element is linearised about its design position, where both ends coincide. To second
+/// order the preload P acts at the displaced attachment points: on each body the lever arm r from
+/// its centre of mass turns with the body, adding (θ × r) × F (F = −P·e_z on A, +P·e_z on B); and
+/// the two vertical forces, now a lateral Δy (and longitudinal Δx) apart, are balanced by the
+/// element's own couple, which is given to the lower body: +P·Δy about x, −P·Δx about y. With
+/// these the wheel loads balance the moment Σ m·g·y of the laterally displaced centres of mass
+/// (the CoG-shift term of EN 14067-6's quasi-static model), which a linear model drops; in
+/// crosswinds it is about a third of the aerodynamic roll moment.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PDelta {
+    /// Static vertical load carried (compression), N.
+    pub load: f64,
+    /// Kinematic row of the lateral relative displacement Δy.
+    pub dy: Row,
+    /// Kinematic row of the longitudinal relative displacement Δx.
+    pub dx: Row,
+    /// Upper body: coordinate offset of its first coordinate and its lever arm (rx, ry, rz), m.
+    pub upper: (usize, [f64; 3], bool),
+    /// Lower body: coordinate offset and lever arm; the flag marks a wheelset (its pitch is the
+    /// spin and takes no moment).
+    pub lower: (usize, [f64; 3], bool),
+}
+
+impl PDelta {
+    /// Add the second-order moments for coordinates `q` to `force` (roll at +2, pitch +3, yaw +4
+    /// from a body's first coordinate).
+    pub fn apply(&self, q: &[f64], force: &mut [f64]) {
+        let p = self.load;
+        for (base, r, wheelset, sign) in [
+            (self.upper.0, self.upper.1, self.upper.2, -1.0),
+            (self.lower.0, self.lower.1, self.lower.2, 1.0),
+        ] {
+            let (phi, beta, psi) = (
+                q[base + 2],
+                if wheelset { 0.0 } else { q[base + 3] },
+                q[base + 4],
+            );
+            // (θ × r) × (sign·P·e_z): x = sign·P·(θ×r)_y, y = −sign·P·(θ×r)_x.
+            let ty = psi * r[0] - phi * r[2];
+            let tx = beta * r[2] - psi * r[1];
+            force[base + 2] += sign * p * ty;
+            if !wheelset {
+                force[base + 3] -= sign * p * tx;
+            }
+        }
+        let (base, _, wheelset) = self.lower;
+        force[base + 2] += p * self.dy.dot(q);
+        if !wheelset {
+            force[base + 3] -= p * self.dx.dot(q);
+        }
+    }
 }
 
 impl Element {

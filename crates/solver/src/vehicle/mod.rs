@@ -19,7 +19,7 @@ pub mod element;
 use crate::model::VehicleParams;
 use bump_stop::BumpStop;
 use damper::SeriesDamper;
-use element::{Element, Law, Row};
+use element::{Element, Law, PDelta, Row};
 
 /// Gravitational acceleration, m/s².
 pub const GRAVITY: f64 = 9.81;
@@ -213,11 +213,34 @@ impl Vehicle {
         } else {
             None
         };
+        // A preloaded vertical element also carries its load across the relative displacement.
+        let p_delta = match (&law, axis) {
+            (Law::Linear { preload, .. }, 2) if *preload != 0.0 => {
+                let (mut dy, mut dx) = (Row::default(), Row::default());
+                self.point_row(&mut dy, a, 1, 1.0);
+                self.point_row(&mut dy, b, 1, -1.0);
+                self.point_row(&mut dx, a, 0, 1.0);
+                self.point_row(&mut dx, b, 0, -1.0);
+                let arm = |pt: Point| {
+                    let f = &self.bodies[pt.body];
+                    (5 * pt.body, [pt.x - f.x, pt.y, pt.z - f.z], f.is_wheelset)
+                };
+                Some(PDelta {
+                    load: *preload,
+                    dy,
+                    dx,
+                    upper: arm(a),
+                    lower: arm(b),
+                })
+            }
+            _ => None,
+        };
         self.elements.push(Element {
             name,
             row,
             law,
             aux,
+            p_delta,
         });
     }
 
@@ -304,6 +327,7 @@ impl Vehicle {
                     preload: 0.0,
                 },
                 aux: None,
+                p_delta: None,
             });
         }
     }
@@ -394,6 +418,9 @@ impl Vehicle {
                 ydot[i] = rate;
             }
             e.row.apply(f, force);
+            if let Some(pd) = &e.p_delta {
+                pd.apply(q, force);
+            }
         }
     }
 
