@@ -1,0 +1,89 @@
+//! The vehicle on the flexible ballasted track (track issue): the results must not depend on the
+//! track window or the number of rail modes, and the wheel–rail forces must show the sleeper
+//! passing frequency V/s.
+
+use xwind_solver::{simulate, Model, Options, Scenario};
+
+fn scenario(wind: f64, duration: f64) -> Scenario {
+    Scenario {
+        vehicle_speed_kmh: 300.0,
+        wind_speed_ms: wind,
+        attack_angle_deg: 90.0,
+        wind_entry_s: 0.2,
+        duration_s: duration,
+    }
+}
+
+fn peaks(model: &Model) -> (f64, f64) {
+    let s = simulate(model, &scenario(20.0, 0.9), &Options::default())
+        .unwrap()
+        .summary;
+    (
+        s.peaks.max_normal_force_n,
+        s.criteria["unloading"].value.unwrap(),
+    )
+}
+
+#[test]
+fn doubling_the_window_or_the_rail_modes_changes_the_peaks_by_less_than_one_percent() {
+    let base = Model::default_model();
+    let (n0, u0) = peaks(&base);
+    let mut wide = base.clone();
+    wide.track.window.sleepers_per_ring *= 2;
+    let (n1, u1) = peaks(&wide);
+    let mut modes = base.clone();
+    modes.track.window.mode_cutoff_per_nyquist *= 2.0;
+    let (n2, u2) = peaks(&modes);
+    println!("max normal force {n0:.0} / {n1:.0} / {n2:.0} N, max ΔV/V {u0:.4} / {u1:.4} / {u2:.4} (default / 2× window / 2× modes)");
+    for (n, u, what) in [(n1, u1, "window"), (n2, u2, "modes")] {
+        assert!(
+            (n - n0).abs() / n0 < 0.01,
+            "{what}: max normal force {n} vs {n0}"
+        );
+        assert!((u - u0).abs() / u0 < 0.01, "{what}: max ΔV/V {u} vs {u0}");
+    }
+}
+
+#[test]
+fn wheel_loads_ripple_at_the_sleeper_passing_frequency() {
+    // No wind, 300 km/h over sleepers 0.6 m apart: V/s = 138.9 Hz. The dominant frequency of a
+    // wheel load between 20 and 1000 Hz (discrete Fourier transform of 0.8 s) must be V/s.
+    let model = Model::default_model();
+    let opt = Options {
+        history_interval_s: Some(2e-4),
+        ..Options::default()
+    };
+    let out = simulate(&model, &scenario(0.0, 0.8), &opt).unwrap();
+    let h = out.history.unwrap();
+    let t = h.series("time_s").unwrap();
+    let p = h.series("w1L_P_kN").unwrap();
+    let (t, p): (Vec<f64>, Vec<f64>) = t
+        .iter()
+        .zip(&p)
+        .filter(|(t, _)| **t >= 0.2)
+        .map(|(a, b)| (*a, *b))
+        .unzip();
+    let mean = p.iter().sum::<f64>() / p.len() as f64;
+    let power = |f: f64| {
+        let (mut c, mut s) = (0.0, 0.0);
+        for (ti, pi) in t.iter().zip(&p) {
+            let w = 2.0 * std::f64::consts::PI * f * ti;
+            c += (pi - mean) * w.cos();
+            s += (pi - mean) * w.sin();
+        }
+        c * c + s * s
+    };
+    let (mut best, mut fbest) = (0.0, 0.0);
+    let mut f = 20.0;
+    while f <= 1000.0 {
+        let pw = power(f);
+        if pw > best {
+            best = pw;
+            fbest = f;
+        }
+        f += 0.25;
+    }
+    let expected = 300.0 / 3.6 / 0.6;
+    println!("dominant wheel-load frequency {fbest:.2} Hz, V/s = {expected:.2} Hz");
+    assert!((fbest - expected).abs() < 1.5, "{fbest} Hz");
+}
