@@ -257,3 +257,47 @@ fn sweep_resumes_after_a_kill_and_matches_an_uninterrupted_run_across_thread_cou
         "resumed 1-thread sweep differs from the 2-thread run"
     );
 }
+
+#[test]
+fn model_show_round_trips_through_model_file() {
+    let out = xwind().args(["model", "show"]).output().unwrap();
+    assert!(out.status.success());
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert!(
+        v["aero"]["estimate"].as_bool().unwrap(),
+        "the estimate flag is in the resolved model"
+    );
+    assert_eq!(v["vehicle"]["carbody"]["mass_kg"].as_f64(), Some(40840.0));
+    // An edited copy is used: a heavier car body changes the static wheel loads.
+    let dir = tempdir("model");
+    let mut edited = v.clone();
+    edited["vehicle"]["carbody"]["mass_kg"] = serde_json::json!(44840.0);
+    let p = dir.join("heavy.json");
+    std::fs::write(&p, serde_json::to_string_pretty(&edited).unwrap()).unwrap();
+    let run = |model: Option<&Path>| {
+        let mut c = xwind();
+        c.args([
+            "simulate",
+            "--track",
+            "rigid",
+            "--wind-ms",
+            "0",
+            "--duration-s",
+            "0.01",
+            "--json",
+        ]);
+        if let Some(m) = model {
+            c.arg("--model").arg(m);
+        }
+        let o = c.output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        s["static"]["wheel_load_n"][0].as_f64().unwrap()
+    };
+    let (p0, p1) = (run(None), run(Some(&p)));
+    assert!(
+        (p1 - p0 - 4000.0 * 9.81 / 8.0).abs() < 0.01 * p0,
+        "P0 {p0} → {p1}"
+    );
+}

@@ -315,3 +315,87 @@ fn steady_wheel_loads_satisfy_the_quasi_static_roll_moment_balance() {
     assert!(r > 50e3, "a real roll moment ({r} N·m)");
     assert!((l - r).abs() / r < 0.02, "moment balance: {l} vs {r}");
 }
+
+#[test]
+fn no_wind_exceeds_no_criterion() {
+    let (s, _) = run(
+        TrackKind::Rigid,
+        scenario(0.0, 90.0, 0.4),
+        Options::default(),
+    );
+    for (k, c) in &s.criteria {
+        assert!(!c.exceeded, "{k} exceeded without wind: {c:?}");
+    }
+    assert!(!s.derailment.derailed);
+}
+
+#[test]
+fn a_very_strong_wind_overturns_the_vehicle_and_stops_the_run_early() {
+    use xwind_solver::outcome::DerailmentMode;
+    use xwind_solver::RunStatus;
+    let sc = scenario(50.0, 90.0, 3.0);
+    let (s, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
+    match &s.outcome {
+        RunStatus::Derailed { mode, at_s, wheel } => {
+            assert_eq!(*mode, DerailmentMode::Overturning);
+            assert!(
+                *at_s > sc.wind_entry_s && *at_s < sc.end_s() - 0.5,
+                "at {at_s} s"
+            );
+            assert!(
+                wheel.ends_with('L') || wheel == "car body",
+                "windward side: {wheel}"
+            );
+        }
+        other => panic!("expected overturning, got {other:?}"),
+    }
+    assert!(s.derailment.derailed && s.criteria["derailment"].exceeded);
+    assert!(
+        s.run.simulated_s < sc.end_s() - 0.5,
+        "stopped early at {} s",
+        s.run.simulated_s
+    );
+    // With --keep-running the run goes on past the derailment.
+    let keep = Options {
+        stop_at_derailment: false,
+        ..Options::default()
+    };
+    let (k, _) = run(TrackKind::Rigid, sc.clone(), keep);
+    assert!(
+        k.run.simulated_s > s.run.simulated_s + 0.2
+            || matches!(k.outcome, RunStatus::Diverged { .. })
+    );
+}
+
+#[test]
+fn geometric_limits_come_from_the_wheel_profile_for_other_profiles() {
+    // S1002 wheels on 60E1 rails: Z_up limit = flange height (28.0 mm), y_con band from the
+    // steepest flank to the end of the tread, and the output says so.
+    let mut model = Model::default_model().with_track(TrackKind::Rigid);
+    model.contact.wheel_profile = xwind_solver::model::ProfileSpec::Builtin("S1002".into());
+    model.contact.rail_profile = xwind_solver::model::ProfileSpec::Builtin("60E1".into());
+    model.criteria.wheel_rise_mm = None;
+    model.criteria.contact_position_mm = None;
+    let s = simulate(&model, &scenario(10.0, 90.0, 0.2), &Options::default())
+        .unwrap()
+        .summary;
+    let rise = &s.criteria["wheel_rise"];
+    assert!(
+        matches!(rise.limit, xwind_solver::outcome::Limit::Upper(l) if (l - 28.0).abs() < 0.01),
+        "{:?}",
+        rise.limit
+    );
+    assert!(
+        rise.note
+            .as_deref()
+            .is_some_and(|n| n.contains("derived from the")),
+        "{:?}",
+        rise.note
+    );
+    let band = &s.criteria["contact_position"];
+    assert!(
+        matches!(band.limit, xwind_solver::outcome::Limit::Band([lo, hi]) if lo < -35.0 && lo > -45.0 && hi > 30.0),
+        "{:?}",
+        band.limit
+    );
+}
