@@ -525,7 +525,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
                 let c = Comparison::from_boundaries(&b);
                 std::fs::write(dir.join("compare.md"), c.to_markdown())?;
                 std::fs::write(dir.join("compare.json"), c.to_json() + "\n")?;
-                crate::plot_cmd::draw_comparison(&dir, &c)?;
+                // compare.svg is already drawn with the sweep's figures.
                 results.fig13 = Some(b)
             }
             _ => {}

@@ -117,7 +117,8 @@ pub fn fig12_boundaries(
 
     // Legend.
     let mut rows = Vec::new();
-    let mut any = (false, false, false);
+    // Seen: not reached, exceeded at U_min, unresolved, above derailment.
+    let mut any = (false, false, false, false);
     for key in &b.criteria {
         let st = style_or_default(key);
         let mut label = crate::style::criterion_name(key);
@@ -144,6 +145,7 @@ pub fn fig12_boundaries(
                 Some(SearchStatus::NotReached) => any.0 = true,
                 Some(SearchStatus::ExceededAtMin) => any.1 = true,
                 Some(SearchStatus::Converged) => {}
+                Some(SearchStatus::AboveDerailment) => any.3 = true,
                 _ => any.2 = true,
             }
         }
@@ -190,6 +192,9 @@ pub fn fig12_boundaries(
     )];
     if any.2 {
         notes.push("A missing marker: unresolved (a run diverged inside the search bracket, see boundaries.json).".into());
+    }
+    if any.3 {
+        notes.push("No marker where a criterion is not reached before the vehicle derails (runs stop at derailment): its U_{cr} lies above B_{D}.".into());
     }
     let (fw, fh) = (1000u32, 680u32);
     let y_top = u_max + (u_max - u_min) * 0.05;

@@ -64,13 +64,17 @@ fn names(paths: &[PathBuf]) -> Vec<String> {
 }
 
 fn sweep(dir: &Path, json: &str) {
+    sweep_with(dir, json, &SyntheticSimulator::default());
+}
+
+fn sweep_with(dir: &Path, json: &str, sim: &SyntheticSimulator) {
     let spec = SweepSpec::from_json(json).unwrap();
     let opts = RunOptions {
         out_dir: dir.to_path_buf(),
         jobs: 2,
         ..Default::default()
     };
-    run_sweep(&spec, &SyntheticSimulator::default(), &opts, &NoObserver).unwrap();
+    run_sweep(&spec, sim, &opts, &NoObserver).unwrap();
 }
 
 #[test]
@@ -256,6 +260,35 @@ fn a_sweep_along_angle_shows_not_reached_criteria_as_bounds() {
     );
     let c = texts(&svg(&written[1]));
     assert!(c.contains("≥ "), "lower-bound means are marked: {c}");
+}
+
+#[test]
+fn criteria_not_reached_before_derailment_are_explained_not_called_unresolved() {
+    // A weak side load: the L/V criteria stay below their limits until the vehicle overturns.
+    let dir = scratch("above_bd");
+    let sim = SyntheticSimulator {
+        physics: xwind_sweep::synthetic::SyntheticPhysics {
+            side_scale: 0.2,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    sweep_with(
+        &dir.0,
+        r#"{"name":"weak_side","grid":{"vehicle_speed_kmh":[250,300,350],"attack_angle_deg":[90]},"wind_speed_ms":{"max":60,"tolerance":0.5}}"#,
+        &sim,
+    );
+    let b = std::fs::read_to_string(dir.0.join("boundaries.json")).unwrap();
+    assert!(
+        b.contains("above_derailment"),
+        "the fixture must produce the status"
+    );
+    let written = plot_dir(&dir.0).unwrap();
+    let t = texts(&svg(&written[0]));
+    assert!(
+        t.contains("not reached before the vehicle derails") && !t.contains("unresolved"),
+        "{t}"
+    );
 }
 
 #[test]

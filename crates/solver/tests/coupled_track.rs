@@ -87,3 +87,33 @@ fn wheel_loads_ripple_at_the_sleeper_passing_frequency() {
     println!("dominant wheel-load frequency {fbest:.2} Hz, V/s = {expected:.2} Hz");
     assert!((fbest - expected).abs() < 1.5, "{fbest} Hz");
 }
+
+#[test]
+fn halving_the_time_step_on_the_ballasted_track_keeps_the_overturning_criteria_within_one_percent()
+{
+    // The criteria that set B_W and B_D (unloading, overturning, wheel rise, contact position)
+    // must be converged in Δt on the flexible track too. The L/V family is left out: in the
+    // near-conformal throat the lateral force carries short contact-point jumps whose peak
+    // depends on Δt by a few per cent (README, Limitations).
+    let model = Model::default_model();
+    let sc = scenario(20.0, 0.8);
+    let a = simulate(&model, &sc, &Options::default()).unwrap().summary;
+    let half = Options {
+        dt_s: 5e-5,
+        ..Options::default()
+    };
+    let b = simulate(&model, &sc, &half).unwrap().summary;
+    let pick = |s: &xwind_solver::outcome::Summary, key: &str| {
+        let c = &s.criteria[key];
+        // The contact position is a band: its windward-most (smallest) lateral coordinate.
+        c.value.or(c.min).expect("criterion evaluated")
+    };
+    for key in ["unloading", "overturning", "wheel_rise", "contact_position"] {
+        let (x, y) = (pick(&a, key), pick(&b, key));
+        println!("{key}: {x:.5} at Δt = 1e-4 s, {y:.5} at 5e-5 s");
+        assert!(
+            (x - y).abs() <= 0.01 * x.abs().max(1e-9),
+            "{key}: {x} at Δt = 1e-4 s vs {y} at 5e-5 s"
+        );
+    }
+}

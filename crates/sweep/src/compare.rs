@@ -147,7 +147,7 @@ impl Comparison {
             aero_estimate: b.aero_estimate,
             rows,
             note: format!(
-                "Mean U_cr counts points where a criterion is not reached below U_max as U_max = {u_max} m/s (shown as ≥: a lower bound); unresolved points (diverged) are left out. The surplus U_cr,derailment − U_cr is taken only where both have a value."
+                "Mean U_cr counts points where a criterion is not reached below U_max as U_max = {u_max} m/s (shown as ≥: a lower bound) and points where it is not reached before the vehicle derails as B_D (surplus 0); unresolved points (diverged) are left out. The surplus U_cr,derailment − U_cr is taken only where both have a value."
             ),
         }
     }
@@ -166,7 +166,7 @@ impl Comparison {
             "Criteria ranked by conservativeness — sweep `{}`, {} grid points\n\n",
             self.name, self.points
         );
-        s.push_str("| rank | criterion | mean U_cr (m/s) | min U_cr (m/s) | max U_cr (m/s) | surplus mean (m/s) | surplus min (m/s) | points: value / not reached / unresolved |\n");
+        s.push_str("| rank | criterion | mean U_cr (m/s) | min U_cr (m/s) | max U_cr (m/s) | surplus mean (m/s) | surplus min (m/s) | points: value / not reached / above B_D / unresolved |\n");
         s.push_str("|---:|---|---:|---:|---:|---:|---:|---:|\n");
         for r in &self.rows {
             let mean = match (r.mean_u_cr_ms, r.mean_is_lower_bound) {
@@ -174,7 +174,7 @@ impl Comparison {
                 (m, _) => f(m),
             };
             s.push_str(&format!(
-                "| {} | {} | {} | {} | {} | {} | {} | {} / {} / {} |\n",
+                "| {} | {} | {} | {} | {} | {} | {} | {} / {} / {} / {} |\n",
                 r.rank,
                 r.criterion,
                 mean,
@@ -184,6 +184,7 @@ impl Comparison {
                 f(r.surplus_min_ms),
                 r.points_with_value,
                 r.points_not_reached,
+                r.points_above_derailment,
                 r.points_unresolved
             ));
         }
