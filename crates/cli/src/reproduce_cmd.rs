@@ -108,6 +108,49 @@ struct Results {
     fig13: Option<Boundaries>,
 }
 
+/// F7: at every vehicle speed, the first study wind with Z_up above its limit (`None`: not
+/// reached). Reproduced when every speed exceeds it at the first study wind above 25 m/s or below;
+/// partly when every speed reaches it but only at higher winds, or when the grid's next wind after
+/// 25 m/s is so far above it (> 27.5 m/s) that "beyond 25" cannot be told from "beyond that wind".
+fn wheel_rise_verdict(firsts: &[(f64, Option<f64>)], winds: &[f64]) -> (Verdict, String) {
+    let first_above_25 = winds
+        .iter()
+        .copied()
+        .find(|&u| u > 25.0)
+        .unwrap_or(f64::INFINITY);
+    let all_by_25 = firsts
+        .iter()
+        .all(|(_, u)| u.is_some_and(|u| u <= first_above_25));
+    let all_reached = firsts.iter().all(|(_, u)| u.is_some());
+    let resolvable = first_above_25 <= 27.5;
+    let list = firsts
+        .iter()
+        .map(|(v, u)| {
+            format!(
+                "{v} km/h: {}",
+                u.map_or("not reached".into(), |u| format!("{u} m/s"))
+            )
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    let coarse = if resolvable {
+        String::new()
+    } else {
+        format!(" (the study grid cannot separate 25 m/s from {first_above_25} m/s)")
+    };
+    let verdict = if all_by_25 && resolvable {
+        Verdict::Reproduced
+    } else if all_reached {
+        Verdict::Partly
+    } else {
+        Verdict::NotReproduced
+    };
+    (
+        verdict,
+        format!("first wind with Z_up above the limit: {list}{coarse}"),
+    )
+}
+
 fn findings(r: &Results) -> Vec<Finding> {
     let mut f = Vec::new();
     let run = |u: f64| r.runs.iter().find(|(w, _)| *w == u).map(|(_, s)| s);
@@ -291,39 +334,12 @@ fn findings(r: &Results) -> Vec<Finding> {
                 first.map(|wi| ax.wind_speed_ms[wi]),
             ));
         }
-        // Reproduced when at every speed the limit is exceeded at the first study wind above 25 m/s
-        // (or below); partly when every speed reaches it, but only at higher winds.
-        let first_above_25 = ax
-            .wind_speed_ms
-            .iter()
-            .copied()
-            .find(|&u| u > 25.0)
-            .unwrap_or(f64::INFINITY);
-        let all_by_25 = firsts
-            .iter()
-            .all(|(_, u)| u.is_some_and(|u| u <= first_above_25));
-        let all_reached = firsts.iter().all(|(_, u)| u.is_some());
-        let list = firsts
-            .iter()
-            .map(|(v, u)| {
-                format!(
-                    "{v} km/h: {}",
-                    u.map_or("not reached".into(), |u| format!("{u} m/s"))
-                )
-            })
-            .collect::<Vec<_>>()
-            .join(", ");
+        let (verdict, text) = wheel_rise_verdict(&firsts, &ax.wind_speed_ms);
         f.push(Finding {
             id: "F7",
             paper: "Z_up exceeds its limit (28.272 mm) for U > 25 m/s at every vehicle speed",
-            xwind: format!("first wind with Z_up above the limit: {list}"),
-            verdict: if all_by_25 {
-                Verdict::Reproduced
-            } else if all_reached {
-                Verdict::Partly
-            } else {
-                Verdict::NotReproduced
-            },
+            xwind: text,
+            verdict,
             figure: "fig11/".into(),
         });
     }
@@ -538,4 +554,27 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
     println!("\n{md}");
     println!("wrote {}", out.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wheel_rise_verdict_needs_a_grid_fine_enough_to_test_the_claim() {
+        let fine = [25.0, 27.5, 30.0, 32.5];
+        let (v, _) = wheel_rise_verdict(&[(200.0, Some(27.5)), (300.0, Some(25.0))], &fine);
+        assert_eq!(v, Verdict::Reproduced);
+        let (v, _) = wheel_rise_verdict(&[(200.0, Some(32.5)), (300.0, Some(27.5))], &fine);
+        assert_eq!(v, Verdict::Partly);
+        let (v, _) = wheel_rise_verdict(&[(200.0, None), (300.0, Some(27.5))], &fine);
+        assert_eq!(v, Verdict::NotReproduced);
+        // The quick grid (10, 25, 40 m/s) cannot tell 25 from 40 m/s.
+        let (v, text) = wheel_rise_verdict(&[(200.0, Some(40.0))], &[10.0, 25.0, 40.0]);
+        assert_eq!(v, Verdict::Partly);
+        assert!(
+            text.contains("cannot separate 25 m/s from 40 m/s"),
+            "{text}"
+        );
+    }
 }
