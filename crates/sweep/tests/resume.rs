@@ -7,22 +7,9 @@ mod common;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use common::{scratch, sweep_json, tiny_spec};
+use common::{options, read, scratch, sweep_json, tiny_spec};
 use xwind_sweep::synthetic::{Divergence, SyntheticSimulator};
-use xwind_sweep::{run_sweep, NoObserver, RunOptions, SweepError, SweepSpec};
-
-fn options(dir: &std::path::Path, jobs: usize) -> RunOptions {
-    RunOptions {
-        out_dir: dir.to_path_buf(),
-        jobs,
-        fresh: false,
-        cancel: None,
-    }
-}
-
-fn read(dir: &std::path::Path, file: &str) -> String {
-    std::fs::read_to_string(dir.join(file)).unwrap()
-}
+use xwind_sweep::{run_sweep, NoObserver, SweepError, SweepSpec};
 
 /// `boundaries.json` of an uninterrupted run with `jobs` threads.
 fn reference(jobs: usize) -> String {

@@ -8,14 +8,14 @@ mod common;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use common::scratch;
+use common::{options, read, scratch};
 use serde_json::{json, Value};
 use xwind_solver::outcome::{DerailmentMode, Limit};
 use xwind_solver::InputError;
 use xwind_sweep::synthetic::{Divergence, SyntheticPhysics, SyntheticSimulator};
 use xwind_sweep::{
-    run_sweep, GridPoint, NoObserver, Observer, PointBoundaries, Progress, RunOptions, RunRecord,
-    Simulator, SpecError, Study, StudyRunStatus, SweepError, SweepFile, SweepSpec,
+    run_sweep, GridPoint, NoObserver, Observer, PointBoundaries, Progress, RunRecord, Simulator,
+    SpecError, Study, StudyRunStatus, SweepError, SweepFile, SweepSpec,
 };
 
 const SPEEDS: [f64; 2] = [250.0, 350.0];
@@ -39,19 +39,6 @@ fn study_value() -> Value {
 
 fn study_spec() -> SweepSpec {
     SweepSpec::from_json(&study_value().to_string()).expect("valid study")
-}
-
-fn options(dir: &std::path::Path, jobs: usize) -> RunOptions {
-    RunOptions {
-        out_dir: dir.to_path_buf(),
-        jobs,
-        fresh: false,
-        cancel: None,
-    }
-}
-
-fn read(dir: &std::path::Path, file: &str) -> String {
-    std::fs::read_to_string(dir.join(file)).unwrap()
 }
 
 /// `study.json` of an uninterrupted run with `jobs` threads.

@@ -5,7 +5,7 @@ use std::ops::Deref;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use xwind_sweep::SweepSpec;
+use xwind_sweep::{RunOptions, SweepSpec};
 
 /// A scratch folder, removed when dropped.
 pub struct Scratch(PathBuf);
@@ -54,4 +54,19 @@ pub fn sweep_json(tolerance: f64) -> String {
 /// The small sweep, validated.
 pub fn tiny_spec() -> SweepSpec {
     SweepSpec::from_json(&sweep_json(0.1)).expect("valid sweep")
+}
+
+/// Run options for `dir` with `jobs` threads, resuming (not fresh), never cancelled.
+pub fn options(dir: &Path, jobs: usize) -> RunOptions {
+    RunOptions {
+        out_dir: dir.to_path_buf(),
+        jobs,
+        fresh: false,
+        cancel: None,
+    }
+}
+
+/// A file of `dir` as text.
+pub fn read(dir: &Path, file: &str) -> String {
+    std::fs::read_to_string(dir.join(file)).unwrap()
 }
