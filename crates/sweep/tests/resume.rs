@@ -7,20 +7,14 @@ mod common;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
 
-use common::{options, read, scratch, sweep_json, tiny_spec};
+use common::{options, read, run_synthetic, scratch, sweep_json, tiny_spec};
 use xwind_sweep::synthetic::{Divergence, SyntheticSimulator};
 use xwind_sweep::{run_sweep, NoObserver, SweepError, SweepSpec};
 
 /// `boundaries.json` of an uninterrupted run with `jobs` threads.
 fn reference(jobs: usize) -> String {
     let dir = scratch("reference");
-    run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, jobs),
-        &NoObserver,
-    )
-    .unwrap();
+    run_synthetic(&tiny_spec(), &dir, jobs).unwrap();
     read(&dir, "boundaries.json")
 }
 
@@ -86,13 +80,7 @@ fn interrupted_sweep_resumes_to_identical_boundaries() {
 fn torn_last_line_is_ignored_with_a_warning_and_resumes_identically() {
     let expected = reference(2);
     let dir = scratch("torn");
-    run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    run_synthetic(&tiny_spec(), &dir, 2).unwrap();
     let journal = read(&dir, "journal.jsonl");
     let lines: Vec<&str> = journal.lines().collect();
     // Keep the header and 20 records, then half of the 21st record.
@@ -101,13 +89,7 @@ fn torn_last_line_is_ignored_with_a_warning_and_resumes_identically() {
     std::fs::write(dir.join("journal.jsonl"), text).unwrap();
     std::fs::remove_file(dir.join("boundaries.json")).unwrap();
 
-    let report = run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 1),
-        &NoObserver,
-    )
-    .unwrap();
+    let report = run_synthetic(&tiny_spec(), &dir, 1).unwrap();
     assert_eq!(report.simulations_reused, 20);
     assert!(
         report
@@ -129,13 +111,7 @@ fn torn_last_line_is_ignored_with_a_warning_and_resumes_identically() {
 fn a_torn_header_alone_starts_a_new_journal() {
     let dir = scratch("torn-header");
     std::fs::write(dir.join("journal.jsonl"), "{\"journal\":\"xwind-sw").unwrap();
-    let report = run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    let report = run_synthetic(&tiny_spec(), &dir, 2).unwrap();
     assert_eq!(report.simulations_reused, 0);
     assert!(report
         .warnings
@@ -146,21 +122,9 @@ fn a_torn_header_alone_starts_a_new_journal() {
 #[test]
 fn journal_of_another_configuration_is_refused() {
     let dir = scratch("mismatch");
-    run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    run_synthetic(&tiny_spec(), &dir, 2).unwrap();
     let other = SweepSpec::from_json(&sweep_json(0.2)).unwrap();
-    let err = run_sweep(
-        &other,
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap_err();
+    let err = run_synthetic(&other, &dir, 2).unwrap_err();
     let msg = err.to_string();
     assert!(matches!(err, SweepError::JournalMismatch { .. }), "{msg}");
     assert!(
@@ -174,24 +138,12 @@ fn journal_of_another_configuration_is_refused() {
 #[test]
 fn damaged_journal_record_before_the_end_is_an_error() {
     let dir = scratch("corrupt");
-    run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    run_synthetic(&tiny_spec(), &dir, 2).unwrap();
     let journal = read(&dir, "journal.jsonl");
     let mut lines: Vec<String> = journal.lines().map(String::from).collect();
     lines[5] = String::from("{\"point\": oops}");
     std::fs::write(dir.join("journal.jsonl"), lines.join("\n") + "\n").unwrap();
-    let err = run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap_err();
+    let err = run_synthetic(&tiny_spec(), &dir, 2).unwrap_err();
     assert!(
         matches!(err, SweepError::JournalCorrupt { line: 6, .. }),
         "{err}"
@@ -263,13 +215,7 @@ fn diverged_runs_are_recorded_never_as_numbers() {
 fn journal_floats_round_trip_exactly() {
     use xwind_sweep::JournalRecord;
     let dir = scratch("floats");
-    run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    run_synthetic(&tiny_spec(), &dir, 2).unwrap();
     for line in read(&dir, "journal.jsonl").lines().skip(1) {
         let rec: JournalRecord = serde_json::from_str(line).unwrap();
         assert_eq!(serde_json::to_string(&rec).unwrap(), line);
@@ -320,13 +266,7 @@ fn observer_sees_every_run_and_point() {
 #[test]
 fn manifest_records_sources_estimate_threads_and_version() {
     let dir = scratch("manifest");
-    let report = run_sweep(
-        &tiny_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    let report = run_synthetic(&tiny_spec(), &dir, 2).unwrap();
     let m: serde_json::Value = serde_json::from_str(&read(&dir, "manifest.json")).unwrap();
     assert_eq!(m["program"]["version"], xwind_sweep::PROGRAM_VERSION);
     assert_eq!(m["run"]["threads"], 2);

@@ -8,7 +8,7 @@ mod common;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::{Arc, Mutex};
 
-use common::{options, read, scratch};
+use common::{options, read, run_synthetic, scratch};
 use serde_json::{json, Value};
 use xwind_solver::outcome::{DerailmentMode, Limit};
 use xwind_solver::InputError;
@@ -44,13 +44,7 @@ fn study_spec() -> SweepSpec {
 /// `study.json` of an uninterrupted run with `jobs` threads.
 fn reference(jobs: usize) -> String {
     let dir = scratch("study-reference");
-    run_sweep(
-        &study_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, jobs),
-        &NoObserver,
-    )
-    .unwrap();
+    run_synthetic(&study_spec(), &dir, jobs).unwrap();
     read(&dir, "study.json")
 }
 
@@ -106,13 +100,7 @@ fn a_study_runs_every_point_and_wind_exactly_once() {
 #[test]
 fn values_land_in_their_speed_angle_wind_cells() {
     let dir = scratch("study-cells");
-    let report = run_sweep(
-        &study_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    let report = run_synthetic(&study_spec(), &dir, 2).unwrap();
     let study = Study::read(&dir.join("study.json")).unwrap();
     assert_eq!(&study, report.study().unwrap(), "study.json round-trips");
     assert_eq!(study.schema, "xwind.study/1");
@@ -267,13 +255,7 @@ fn interrupted_study_resumes_to_identical_study_json() {
 #[test]
 fn a_study_writes_study_json_and_the_manifest_not_boundaries() {
     let dir = scratch("study-files");
-    let report = run_sweep(
-        &study_spec(),
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
+    let report = run_synthetic(&study_spec(), &dir, 2).unwrap();
     assert_eq!(report.output_path, dir.join("study.json"));
     assert!(dir.join("study.json").exists() && dir.join("manifest.json").exists());
     assert!(!dir.join("boundaries.json").exists());
@@ -381,20 +363,8 @@ fn the_configuration_hash_covers_the_study_winds() {
     let search = SweepSpec::from_json(&s.to_string()).unwrap();
     assert_ne!(search.config_hash(), a.config_hash());
     let dir = scratch("study-mismatch");
-    run_sweep(
-        &a,
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap();
-    let err = run_sweep(
-        &b,
-        &SyntheticSimulator::default(),
-        &options(&dir, 2),
-        &NoObserver,
-    )
-    .unwrap_err();
+    run_synthetic(&a, &dir, 2).unwrap();
+    let err = run_synthetic(&b, &dir, 2).unwrap_err();
     assert!(matches!(err, SweepError::JournalMismatch { .. }), "{err}");
 }
 

@@ -5,7 +5,8 @@ use std::ops::Deref;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use xwind_sweep::{RunOptions, SweepSpec};
+use xwind_sweep::synthetic::SyntheticSimulator;
+use xwind_sweep::{run_sweep, NoObserver, RunOptions, SweepError, SweepReport, SweepSpec};
 
 /// A scratch folder, removed when dropped.
 pub struct Scratch(PathBuf);
@@ -69,4 +70,14 @@ pub fn options(dir: &Path, jobs: usize) -> RunOptions {
 /// A file of `dir` as text.
 pub fn read(dir: &Path, file: &str) -> String {
     std::fs::read_to_string(dir.join(file)).unwrap()
+}
+
+/// Run `spec` on the default synthetic simulator into `dir` with `jobs` threads (resuming).
+pub fn run_synthetic(spec: &SweepSpec, dir: &Path, jobs: usize) -> Result<SweepReport, SweepError> {
+    run_sweep(
+        spec,
+        &SyntheticSimulator::default(),
+        &options(dir, jobs),
+        &NoObserver,
+    )
 }
