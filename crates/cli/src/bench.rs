@@ -31,11 +31,7 @@ fn sweep() -> anyhow::Result<serde_json::Value> {
         .map_err(|e| anyhow::anyhow!("built-in quick.json: {e}"))?;
     let dir = std::env::temp_dir().join(format!("xwind-bench-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
-    let sim = xwind_sweep::SolverSimulator::new(
-        spec.model.clone(),
-        spec.simulation.clone(),
-        xwind_solver::simulate,
-    );
+    let sim = xwind_sweep::SolverSimulator::solver(spec.model.clone(), spec.simulation.clone());
     let options = xwind_sweep::RunOptions {
         out_dir: dir.clone(),
         jobs: 0,

@@ -203,11 +203,7 @@ pub fn run_spec(
     plot: bool,
 ) -> anyhow::Result<SweepReport> {
     preflight(spec, source)?;
-    let sim = SolverSimulator::new(
-        spec.model.clone(),
-        spec.simulation.clone(),
-        xwind_solver::simulate,
-    );
+    let sim = SolverSimulator::solver(spec.model.clone(), spec.simulation.clone());
     let bars = Bars::new(spec.points().len(), spec.simulations_total(), quiet);
     let options = RunOptions {
         out_dir: out.to_path_buf(),

@@ -11,7 +11,7 @@ use crate::criteria::{MonitorSetup, Monitors, WheelSample};
 use crate::derailment::DerailmentDetector;
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
-use crate::integrator::{Dynamics, Zhai};
+use crate::integrator::{Dynamics, Zhai, ZhaiState};
 use crate::model::{Model, TrackKind};
 use crate::outcome::{
     AeroNote, CriterionResult, DerailmentReport, History, Limit, ModelNote, Outcome, Peaks,
@@ -172,237 +172,381 @@ pub fn simulate(
     options: &Options,
 ) -> Result<Outcome, InputError> {
     let clock = Instant::now();
-    let mut sys = prepare(model, scenario, options)?;
-    sys.contact_scan_interval = u64::from(options.contact_scan_every);
-    let eq = static_equilibrium(&mut sys, 0.0)
-        .map_err(|e| InputError::new("model", format!("no static equilibrium: {e}")))?;
-    let p0_flat = eq.wheel_loads;
-    let p0 = [
-        [p0_flat[0], p0_flat[1]],
-        [p0_flat[2], p0_flat[3]],
-        [p0_flat[4], p0_flat[5]],
-        [p0_flat[6], p0_flat[7]],
-    ];
-    if p0_flat.iter().any(|p| p.is_nan() || *p <= 0.0) {
-        return Err(InputError::new(
-            "model",
-            "the static equilibrium has a wheel without load (check the profiles, gauge and back-to-back)",
-        ));
+    let mut run = Run::start(model, scenario, options)?;
+    run.advance(options, false);
+    Ok(run.finish(model, clock.elapsed().as_secs_f64()))
+}
+
+/// The state of a run just before the wind reaches the car body: static equilibrium solved and
+/// the vehicle rolled up to the last time step whose evaluation carries no aerodynamic load.
+///
+/// Up to that step a run does not depend on the wind speed, so runs of a sweep that differ only
+/// in U (and share the windward side) can all continue from one prelude ([`simulate_from`]);
+/// their results are bit-identical to [`simulate`]'s, which runs through the same code.
+#[derive(Debug, Clone)]
+pub struct Prelude {
+    model: Model,
+    options: Options,
+    run: Run,
+    /// Wall-clock time spent building the prelude, s.
+    pub wall_s: f64,
+}
+
+impl Prelude {
+    /// Solve the static equilibrium and roll the vehicle up to the wind entry of `scenario`.
+    pub fn new(model: &Model, scenario: &Scenario, options: &Options) -> Result<Prelude, InputError> {
+        let clock = Instant::now();
+        let mut run = Run::start(model, scenario, options)?;
+        run.advance(options, true);
+        Ok(Prelude {
+            model: model.clone(),
+            options: options.clone(),
+            run,
+            wall_s: clock.elapsed().as_secs_f64(),
+        })
     }
-    let static_rise: [[f64; 2]; 4] = sys.contacts.map(|w| w.map(|c| c.rolling_circle_height));
-    // Free rolling: spin perturbation so that each wheelset rolls at its static contact radius.
-    let speed = sys.speed;
-    let mut v0 = vec![0.0; sys.n_q()];
-    for w in 0..4 {
-        let r = 0.5
-            * (sys.contacts[w][0].points[0].geometry.radius
-                + sys.contacts[w][1].points[0].geometry.radius);
-        if r > 0.0 {
-            v0[ix(wheelset_body(w), dof::PITCH)] = speed / sys.vehicle.r0 - speed / r;
+
+    /// Whether a run of `scenario` can continue from this prelude: the same model and options, the
+    /// same scenario but for the wind speed and attack angle, the same windward side, and a
+    /// prelude that stopped at the wind entry (not at a derailment, a divergence or the end).
+    pub fn fits(&self, model: &Model, scenario: &Scenario, options: &Options) -> bool {
+        let a = &self.run.scenario;
+        self.run.paused
+            && a.vehicle_speed_kmh == scenario.vehicle_speed_kmh
+            && a.wind_entry_s == scenario.wind_entry_s
+            && a.duration_s == scenario.duration_s
+            && windward(a) == windward(scenario)
+            && self.options == *options
+            && self.model == *model
+    }
+}
+
+/// Run one crosswind simulation from a [`Prelude`] (see there); falls back to [`simulate`] when
+/// the prelude does not fit the run. The run's `wall_s` counts only the time spent here.
+pub fn simulate_from(
+    prelude: &Prelude,
+    model: &Model,
+    scenario: &Scenario,
+    options: &Options,
+) -> Result<Outcome, InputError> {
+    if !prelude.fits(model, scenario, options) {
+        return simulate(model, scenario, options);
+    }
+    let clock = Instant::now();
+    scenario.validate()?;
+    let mut run = prelude.run.clone();
+    run.sys.steady_wind = run.sys.aero.steady_loads(relative_wind(
+        scenario.speed_ms(),
+        scenario.wind_speed_ms,
+        scenario.attack_angle_deg.to_radians(),
+    ));
+    run.scenario = scenario.clone();
+    run.advance(options, false);
+    Ok(run.finish(model, clock.elapsed().as_secs_f64()))
+}
+
+/// Everything the step loop reads and changes (cloned to share a [`Prelude`]).
+#[derive(Debug, Clone)]
+struct Run {
+    scenario: Scenario,
+    sys: CoupledSystem,
+    zhai: Zhai,
+    st: ZhaiState,
+    p0_flat: [f64; 8],
+    p0: [[f64; 2]; 4],
+    static_rise: [[f64; 2]; 4],
+    monitors: Monitors,
+    detector: DerailmentDetector,
+    history: Option<History>,
+    rec_every: Option<u64>,
+    peak_roll: f64,
+    peak_lat: f64,
+    max_normal: f64,
+    status: RunStatus,
+    step: u64,
+    /// Stopped by [`Run::advance`] at the wind entry (not at the end).
+    paused: bool,
+}
+
+impl Run {
+    /// Validate, build, solve the static equilibrium and set up the monitors (state at t = 0).
+    fn start(model: &Model, scenario: &Scenario, options: &Options) -> Result<Run, InputError> {
+        let mut sys = prepare(model, scenario, options)?;
+        sys.contact_scan_interval = u64::from(options.contact_scan_every);
+        let eq = static_equilibrium(&mut sys, 0.0)
+            .map_err(|e| InputError::new("model", format!("no static equilibrium: {e}")))?;
+        let p0_flat = eq.wheel_loads;
+        let p0 = [
+            [p0_flat[0], p0_flat[1]],
+            [p0_flat[2], p0_flat[3]],
+            [p0_flat[4], p0_flat[5]],
+            [p0_flat[6], p0_flat[7]],
+        ];
+        if p0_flat.iter().any(|p| p.is_nan() || *p <= 0.0) {
+            return Err(InputError::new(
+                "model",
+                "the static equilibrium has a wheel without load (check the profiles, gauge and back-to-back)",
+            ));
+        }
+        let static_rise: [[f64; 2]; 4] = sys.contacts.map(|w| w.map(|c| c.rolling_circle_height));
+        // Free rolling: spin perturbation so that each wheelset rolls at its static contact radius.
+        let speed = sys.speed;
+        let mut v0 = vec![0.0; sys.n_q()];
+        for w in 0..4 {
+            let r = 0.5
+                * (sys.contacts[w][0].points[0].geometry.radius
+                    + sys.contacts[w][1].points[0].geometry.radius);
+            if r > 0.0 {
+                v0[ix(wheelset_body(w), dof::PITCH)] = speed / sys.vehicle.r0 - speed / r;
+            }
+        }
+
+        let wheel_geom = &sys.contact.geometry.wheel;
+        let lma = model.contact.wheel_profile.name() == "LMA";
+        let (rise_limit, band, note) = match (model.criteria.wheel_rise_mm, model.criteria.contact_position_mm) {
+            (Some(r), Some(b)) => (r * 1e-3, [b[0] * 1e-3, b[1] * 1e-3], None),
+            (r, b) if lma => (
+                r.map_or(LMA_WHEEL_RISE, |v| v * 1e-3),
+                b.map_or(LMA_CONTACT_BAND, |v| [v[0] * 1e-3, v[1] * 1e-3]),
+                Some("LMA limits of the paper (§3, after Jin et al. 2013)".to_string()),
+            ),
+            (r, b) => (
+                r.map_or(wheel_geom.flange_height_m, |v| v * 1e-3),
+                b.map_or([wheel_geom.steepest_flank_y_m, wheel_geom.tread_end_y_m], |v| [v[0] * 1e-3, v[1] * 1e-3]),
+                Some(format!(
+                    "limits derived from the {} profile: flange height {:.3} mm; steepest flank at {:.3} mm ({:.1}°), end of tread {:.3} mm",
+                    wheel_geom.table.name(),
+                    wheel_geom.flange_height_m * 1e3,
+                    wheel_geom.steepest_flank_y_m * 1e3,
+                    wheel_geom.steepest_flank_angle_rad.to_degrees(),
+                    wheel_geom.tread_end_y_m * 1e3
+                )),
+            ),
+        };
+        let wind_side = windward(scenario);
+        let monitors = Monitors::new(
+            &model.criteria,
+            &MonitorSetup {
+                p0,
+                speed,
+                dt: options.dt_s,
+                windward: wind_side,
+                wheel_rise_limit: rise_limit,
+                contact_band: band,
+                geometry_note: note,
+            },
+        );
+        let s0 = sys.vehicle.rolling_circle_half_spacing;
+        let h_c = model.vehicle.carbody.cog_height_m;
+        let tipping = model
+            .derailment
+            .tipping_roll_deg
+            .map_or((s0 / h_c).atan(), f64::to_radians);
+        let detector = DerailmentDetector::new(
+            model.derailment.overturn_lift_mm * 1e-3,
+            tipping,
+            model.derailment.flange_climb_margin_mm * 1e-3,
+            wind_side,
+            wheel_geom.flange_tip_y_m,
+        );
+
+        let zhai = Zhai::new(options.dt_s);
+        let st = zhai.start(&mut sys, 0.0, eq.q.clone(), v0, eq.y.clone());
+        let history = options.history_interval_s.map(|_| History {
+            columns: history_columns(),
+            rows: Vec::new(),
+        });
+        let rec_every = options
+            .history_interval_s
+            .map(|h| ((h / options.dt_s).round() as u64).max(1));
+        Ok(Run {
+            scenario: scenario.clone(),
+            sys,
+            zhai,
+            st,
+            p0_flat,
+            p0,
+            static_rise,
+            monitors,
+            detector,
+            history,
+            rec_every,
+            peak_roll: 0.0,
+            peak_lat: 0.0,
+            max_normal: 0.0,
+            status: RunStatus::Completed,
+            step: 0,
+            paused: false,
+        })
+    }
+
+    /// Step until the end time, derailment (if the options stop there) or divergence; with
+    /// `pause_at_wind`, stop instead at the last state before the first evaluation that carries
+    /// aerodynamic load (see [`Prelude`]).
+    fn advance(&mut self, options: &Options, pause_at_wind: bool) {
+        let scenario = &self.scenario;
+        let n_steps = (scenario.end_s() / options.dt_s).round() as u64;
+        let mut samples = [[WheelSample::default(); 2]; 4];
+        let mut rise = [[0.0; 2]; 4];
+        self.paused = false;
+        loop {
+            if pause_at_wind && self.sys.wind_ramp(self.st.t + self.zhai.dt) > 0.0 {
+                self.paused = true;
+                return;
+            }
+            // Sample the state just evaluated (time st.t).
+            let (sys, st) = (&self.sys, &self.st);
+            let t = st.t;
+            for w in 0..4 {
+                for s in 0..2 {
+                    let c = &sys.contacts[w][s];
+                    let sign = if s == 0 { -1.0 } else { 1.0 };
+                    rise[w][s] = c.rolling_circle_height - self.static_rise[w][s];
+                    let normal: f64 = c.points[..c.n_points].iter().map(|p| p.normal_force).sum();
+                    samples[w][s] = WheelSample {
+                        p: c.vertical(),
+                        q_field: -c.lateral(),
+                        q: sign * c.lateral(),
+                        rise: rise[w][s],
+                        contact_y: c.contact_y,
+                        normal,
+                    };
+                }
+            }
+            let car_roll = st.q[ix(0, dof::ROLL)];
+            let car_lat = st.q[ix(0, dof::Y)];
+            if let (Some(h), Some(every)) = (self.history.as_mut(), self.rec_every) {
+                if self.step % every == 0 {
+                    h.rows.push(history_row(t, &st.q, &samples, &self.p0, sys));
+                }
+            }
+            if let Some(reason) = diverged(&st.q, &st.v) {
+                self.status = RunStatus::Diverged { at_s: t, reason };
+                return;
+            }
+            if t >= scenario.wind_entry_s - 1e-12 {
+                self.monitors.observe(&crate::criteria::Sample {
+                    t,
+                    wheels: &samples,
+                });
+                if car_roll.abs() > self.peak_roll.abs() {
+                    self.peak_roll = car_roll;
+                }
+                if car_lat.abs() > self.peak_lat.abs() {
+                    self.peak_lat = car_lat;
+                }
+                for w in samples.iter().flatten() {
+                    self.max_normal = self.max_normal.max(w.normal);
+                }
+            }
+            if self.detector.observe(t, &sys.contacts, &rise, car_roll) && options.stop_at_derailment
+            {
+                return;
+            }
+            if self.step >= n_steps {
+                return;
+            }
+            self.zhai.step(&mut self.sys, &mut self.st);
+            self.step += 1;
         }
     }
 
-    let wheel_geom = &sys.contact.geometry.wheel;
-    let lma = model.contact.wheel_profile.name() == "LMA";
-    let (rise_limit, band, note) = match (model.criteria.wheel_rise_mm, model.criteria.contact_position_mm) {
-        (Some(r), Some(b)) => (r * 1e-3, [b[0] * 1e-3, b[1] * 1e-3], None),
-        (r, b) if lma => (
-            r.map_or(LMA_WHEEL_RISE, |v| v * 1e-3),
-            b.map_or(LMA_CONTACT_BAND, |v| [v[0] * 1e-3, v[1] * 1e-3]),
-            Some("LMA limits of the paper (§3, after Jin et al. 2013)".to_string()),
-        ),
-        (r, b) => (
-            r.map_or(wheel_geom.flange_height_m, |v| v * 1e-3),
-            b.map_or([wheel_geom.steepest_flank_y_m, wheel_geom.tread_end_y_m], |v| [v[0] * 1e-3, v[1] * 1e-3]),
-            Some(format!(
-                "limits derived from the {} profile: flange height {:.3} mm; steepest flank at {:.3} mm ({:.1}°), end of tread {:.3} mm",
-                wheel_geom.table.name(),
-                wheel_geom.flange_height_m * 1e3,
-                wheel_geom.steepest_flank_y_m * 1e3,
-                wheel_geom.steepest_flank_angle_rad.to_degrees(),
-                wheel_geom.tread_end_y_m * 1e3
-            )),
-        ),
-    };
-    let wind_side = windward(scenario);
-    let mut monitors = Monitors::new(
-        &model.criteria,
-        &MonitorSetup {
-            p0,
-            speed,
-            dt: options.dt_s,
-            windward: wind_side,
-            wheel_rise_limit: rise_limit,
-            contact_band: band,
-            geometry_note: note,
-        },
-    );
-    let s0 = sys.vehicle.rolling_circle_half_spacing;
-    let h_c = model.vehicle.carbody.cog_height_m;
-    let tipping = model
-        .derailment
-        .tipping_roll_deg
-        .map_or((s0 / h_c).atan(), f64::to_radians);
-    let mut detector = DerailmentDetector::new(
-        model.derailment.overturn_lift_mm * 1e-3,
-        tipping,
-        model.derailment.flange_climb_margin_mm * 1e-3,
-        wind_side,
-        wheel_geom.flange_tip_y_m,
-    );
-
-    let zhai = Zhai::new(options.dt_s);
-    let mut st = zhai.start(&mut sys, 0.0, eq.q.clone(), v0, eq.y.clone());
-    let t_end = scenario.end_s();
-    let n_steps = (t_end / options.dt_s).round() as u64;
-    let mut history = options.history_interval_s.map(|_| History {
-        columns: history_columns(),
-        rows: Vec::new(),
-    });
-    let rec_every = options
-        .history_interval_s
-        .map(|h| ((h / options.dt_s).round() as u64).max(1));
-    let mut peaks = Peaks {
-        carbody_roll_deg: 0.0,
-        carbody_lateral_mm: 0.0,
-        max_normal_force_n: 0.0,
-    };
-    let (mut peak_roll, mut peak_lat) = (0.0f64, 0.0f64);
-    let mut status = RunStatus::Completed;
-    let mut samples = [[WheelSample::default(); 2]; 4];
-    let mut rise = [[0.0; 2]; 4];
-    let mut step: u64 = 0;
-    loop {
-        // Sample the state just evaluated (time st.t).
-        let t = st.t;
-        for w in 0..4 {
-            for s in 0..2 {
-                let c = &sys.contacts[w][s];
-                let sign = if s == 0 { -1.0 } else { 1.0 };
-                rise[w][s] = c.rolling_circle_height - static_rise[w][s];
-                let normal: f64 = c.points[..c.n_points].iter().map(|p| p.normal_force).sum();
-                samples[w][s] = WheelSample {
-                    p: c.vertical(),
-                    q_field: -c.lateral(),
-                    q: sign * c.lateral(),
-                    rise: rise[w][s],
-                    contact_y: c.contact_y,
-                    normal,
+    /// The outcome of a finished run; `wall` is the wall-clock time to report, s.
+    fn finish(self, model: &Model, wall: f64) -> Outcome {
+        let Run {
+            scenario,
+            sys,
+            st,
+            p0_flat,
+            monitors,
+            detector,
+            history,
+            mut status,
+            peak_roll,
+            peak_lat,
+            max_normal,
+            ..
+        } = self;
+        if let Some(ev) = &detector.event {
+            if matches!(status, RunStatus::Completed) {
+                status = RunStatus::Derailed {
+                    mode: ev.mode,
+                    at_s: ev.at_s,
+                    wheel: ev.wheel.clone(),
                 };
             }
         }
-        let car_roll = st.q[ix(0, dof::ROLL)];
-        let car_lat = st.q[ix(0, dof::Y)];
-        if let (Some(h), Some(every)) = (history.as_mut(), rec_every) {
-            if step % every == 0 {
-                h.rows.push(history_row(t, &st.q, &samples, &p0, &sys));
-            }
-        }
-        if let Some(reason) = diverged(&st.q, &st.v) {
-            status = RunStatus::Diverged { at_s: t, reason };
-            break;
-        }
-        if t >= scenario.wind_entry_s - 1e-12 {
-            monitors.observe(&crate::criteria::Sample {
-                t,
-                wheels: &samples,
-            });
-            if car_roll.abs() > peak_roll.abs() {
-                peak_roll = car_roll;
-            }
-            if car_lat.abs() > peak_lat.abs() {
-                peak_lat = car_lat;
-            }
-            for w in samples.iter().flatten() {
-                peaks.max_normal_force_n = peaks.max_normal_force_n.max(w.normal);
-            }
-        }
-        if detector.observe(t, &sys.contacts, &rise, car_roll) && options.stop_at_derailment {
-            break;
-        }
-        if step >= n_steps {
-            break;
-        }
-        zhai.step(&mut sys, &mut st);
-        step += 1;
-    }
-    if let Some(ev) = &detector.event {
-        if matches!(status, RunStatus::Completed) {
-            status = RunStatus::Derailed {
-                mode: ev.mode,
-                at_s: ev.at_s,
-                wheel: ev.wheel.clone(),
-            };
-        }
-    }
-    peaks.carbody_roll_deg = peak_roll.to_degrees();
-    peaks.carbody_lateral_mm = peak_lat * 1000.0;
-    let mut criteria: BTreeMap<String, CriterionResult> = monitors.report();
-    let derailed = detector.event.is_some();
-    criteria.insert(
-        "derailment".into(),
-        CriterionResult {
-            value: Some(if derailed { 1.0 } else { 0.0 }),
-            min: None,
-            max: None,
-            limit: Limit::None,
-            unit: "-".into(),
-            exceeded: derailed,
-            at_s: detector.event.as_ref().map(|e| e.at_s),
-            location: detector.event.as_ref().map(|e| e.wheel.clone()),
-            first_exceeded_s: detector.event.as_ref().map(|e| e.at_s),
-            margin: Some(if derailed { 1.0 } else { -1.0 }),
-            note: detector
-                .event
-                .as_ref()
-                .map(|e| format!("{:?}", e.mode).to_lowercase()),
-        },
-    );
-    let wall = clock.elapsed().as_secs_f64();
-    let simulated = st.t;
-    let summary = Summary {
-        scenario: scenario.clone(),
-        model: ModelNote {
-            name: model.name.clone(),
-            vehicle: model.vehicle.name.clone(),
-            track_set: model.track.name.clone(),
-            profiles: format!(
-                "{} on {}",
-                model.contact.wheel_profile.name(),
-                model.contact.rail_profile.name()
-            ),
-        },
-        track: model.track.kind.to_string(),
-        outcome: status,
-        static_loads: StaticReport {
-            wheel_load_n: p0_flat,
-            weight_share_n: sys.vehicle.weight_share(),
-        },
-        criteria,
-        derailment: DerailmentReport {
-            derailed,
-            mode: detector.event.as_ref().map(|e| e.mode),
-            at_s: detector.event.as_ref().map(|e| e.at_s),
-            wheel: detector.event.as_ref().map(|e| e.wheel.clone()),
-        },
-        peaks,
-        run: RunStats {
-            steps: st.steps,
-            simulated_s: simulated,
-            wall_s: wall,
-            real_time_factor: if wall > 0.0 { simulated / wall } else { 0.0 },
-        },
-        aero: AeroNote {
-            name: model.aero.name.clone(),
-            estimate: model.aero.estimate,
-            note: if model.aero.estimate {
-                "aerodynamic coefficients are an ESTIMATE, not measured data".into()
-            } else {
-                "aerodynamic coefficients as supplied".into()
+        let peaks = Peaks {
+            carbody_roll_deg: peak_roll.to_degrees(),
+            carbody_lateral_mm: peak_lat * 1000.0,
+            max_normal_force_n: max_normal,
+        };
+        let mut criteria: BTreeMap<String, CriterionResult> = monitors.report();
+        let derailed = detector.event.is_some();
+        criteria.insert(
+            "derailment".into(),
+            CriterionResult {
+                value: Some(if derailed { 1.0 } else { 0.0 }),
+                min: None,
+                max: None,
+                limit: Limit::None,
+                unit: "-".into(),
+                exceeded: derailed,
+                at_s: detector.event.as_ref().map(|e| e.at_s),
+                location: detector.event.as_ref().map(|e| e.wheel.clone()),
+                first_exceeded_s: detector.event.as_ref().map(|e| e.at_s),
+                margin: Some(if derailed { 1.0 } else { -1.0 }),
+                note: detector
+                    .event
+                    .as_ref()
+                    .map(|e| format!("{:?}", e.mode).to_lowercase()),
             },
-        },
-    };
-    Ok(Outcome { summary, history })
+        );
+        let simulated = st.t;
+        let summary = Summary {
+            scenario,
+            model: ModelNote {
+                name: model.name.clone(),
+                vehicle: model.vehicle.name.clone(),
+                track_set: model.track.name.clone(),
+                profiles: format!(
+                    "{} on {}",
+                    model.contact.wheel_profile.name(),
+                    model.contact.rail_profile.name()
+                ),
+            },
+            track: model.track.kind.to_string(),
+            outcome: status,
+            static_loads: StaticReport {
+                wheel_load_n: p0_flat,
+                weight_share_n: sys.vehicle.weight_share(),
+            },
+            criteria,
+            derailment: DerailmentReport {
+                derailed,
+                mode: detector.event.as_ref().map(|e| e.mode),
+                at_s: detector.event.as_ref().map(|e| e.at_s),
+                wheel: detector.event.as_ref().map(|e| e.wheel.clone()),
+            },
+            peaks,
+            run: RunStats {
+                steps: st.steps,
+                simulated_s: simulated,
+                wall_s: wall,
+                real_time_factor: if wall > 0.0 { simulated / wall } else { 0.0 },
+            },
+            aero: AeroNote {
+                name: model.aero.name.clone(),
+                estimate: model.aero.estimate,
+                note: if model.aero.estimate {
+                    "aerodynamic coefficients are an ESTIMATE, not measured data".into()
+                } else {
+                    "aerodynamic coefficients as supplied".into()
+                },
+            },
+        };
+        Outcome { summary, history }
+    }
 }
 
 /// NaN or a state beyond physical bounds.

@@ -16,7 +16,7 @@ use crate::track::{PerWheel, RailLoad, RailMotion};
 use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_DOF};
 
 /// The track under the vehicle.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub enum Track {
     /// Rails fixed in space.
     Rigid,
@@ -111,7 +111,7 @@ pub fn wheelset_contact(
 pub const CONTACT_SCAN_INTERVAL: u64 = 8;
 
 /// The assembled system with its work buffers.
-#[derive(Debug)]
+#[derive(Debug, Clone)]
 pub struct CoupledSystem {
     /// Vehicle.
     pub vehicle: Vehicle,
@@ -211,6 +211,12 @@ impl CoupledSystem {
         }
     }
 
+    /// Aerodynamic ramp at time `t`: 0 before the car body's nose enters the wind, 1 once the
+    /// whole body is in it.
+    pub fn wind_ramp(&self, t: f64) -> f64 {
+        self.aero.ramp(t, self.wind_entry_s, self.speed)
+    }
+
     /// Vehicle accelerations only (rails as given by `rail_motion`); used by the static solve.
     pub fn vehicle_residual(&mut self, q: &[f64], y: &[f64], out: &mut [f64; N_DOF]) {
         let zeros = [0.0; N_DOF];
@@ -237,14 +243,18 @@ impl Dynamics for CoupledSystem {
         self.vehicle.forces(q, v, y, &mut force, ydot);
         self.vehicle.add_gyroscopic(self.speed, v, &mut force);
         self.contact_forces(q, v, &mut force);
-        let ramp = self.aero.ramp(t, self.wind_entry_s, self.speed);
+        let ramp = self.wind_ramp(t);
         let w = self.steady_wind.scaled(ramp);
         self.wind_loads = w;
-        force[ix(0, dof::Y)] += w.fy;
-        force[ix(0, dof::Z)] += w.fz;
-        force[ix(0, dof::ROLL)] += w.mx;
-        force[ix(0, dof::PITCH)] += w.my;
-        force[ix(0, dof::YAW)] += w.mz;
+        // NOTE: before the wind entry nothing is added (not even a signed zero), so that the
+        // state up to there does not depend on the wind at all (see `simulate::Prelude`).
+        if ramp > 0.0 {
+            force[ix(0, dof::Y)] += w.fy;
+            force[ix(0, dof::Z)] += w.fz;
+            force[ix(0, dof::ROLL)] += w.mx;
+            force[ix(0, dof::PITCH)] += w.my;
+            force[ix(0, dof::YAW)] += w.mz;
+        }
         for i in 0..N_DOF {
             a[i] = force[i] * self.vehicle.inv_mass[i];
         }

@@ -208,6 +208,50 @@ fn the_same_run_twice_gives_identical_results() {
     );
 }
 
+/// The summary as JSON without the wall-clock fields.
+fn comparable(mut s: Summary) -> String {
+    s.run.wall_s = 0.0;
+    s.run.real_time_factor = 0.0;
+    serde_json::to_string(&s).unwrap()
+}
+
+#[test]
+fn runs_continued_from_a_shared_prelude_equal_runs_from_scratch() {
+    // A sweep simulates the run up to the wind entry once per grid point and continues every wind
+    // from there: the results must be bit-identical to a run from scratch, on the flexible track.
+    let model = Model::default_model().with_track(TrackKind::Ballasted);
+    let opt = Options::default();
+    let prelude = xwind_solver::Prelude::new(&model, &scenario(20.0, 90.0, 0.3), &opt).unwrap();
+    for wind in [12.0, 30.0] {
+        let sc = scenario(wind, 75.0, 0.3);
+        assert!(prelude.fits(&model, &sc, &opt));
+        let shared = xwind_solver::simulate_from(&prelude, &model, &sc, &opt).unwrap();
+        let fresh = simulate(&model, &sc, &opt).unwrap();
+        assert!(shared.summary.run.steps == fresh.summary.run.steps);
+        assert_eq!(comparable(shared.summary), comparable(fresh.summary), "U = {wind}");
+    }
+    // The wind really acts after the prelude: 12 and 30 m/s differ.
+    let a = xwind_solver::simulate_from(&prelude, &model, &scenario(12.0, 90.0, 0.3), &opt).unwrap();
+    let b = xwind_solver::simulate_from(&prelude, &model, &scenario(30.0, 90.0, 0.3), &opt).unwrap();
+    let u = |s: &Summary| s.criteria["unloading"].value.unwrap();
+    assert!(u(&b.summary) > u(&a.summary) + 0.1);
+    // Another speed, the other windward side or other options do not fit (and fall back).
+    let faster = Scenario {
+        vehicle_speed_kmh: 350.0,
+        ..scenario(20.0, 90.0, 0.3)
+    };
+    assert!(!prelude.fits(&model, &faster, &opt));
+    assert!(!prelude.fits(&model, &scenario(20.0, 270.0, 0.3), &opt));
+    let other = Options {
+        contact_scan_every: 1,
+        ..Options::default()
+    };
+    assert!(!prelude.fits(&model, &scenario(20.0, 90.0, 0.3), &other));
+    let fallback = xwind_solver::simulate_from(&prelude, &model, &faster, &opt).unwrap();
+    let fresh = simulate(&model, &faster, &opt).unwrap();
+    assert_eq!(comparable(fallback.summary), comparable(fresh.summary));
+}
+
 #[test]
 fn tracking_the_contact_between_scans_matches_scanning_every_step() {
     // The contact is scanned every few steps and tracked in between (for speed); every criterion

@@ -4,7 +4,9 @@
 //! functions ([`crate::synthetic`]); [`SolverSimulator`] is the real adapter around
 //! `xwind_solver::simulate`.
 
-use xwind_solver::{InputError, Model, Options, Outcome, Scenario};
+use std::sync::{Arc, Mutex};
+
+use xwind_solver::{InputError, Model, Options, Outcome, Prelude, Scenario};
 
 use crate::grid::GridPoint;
 use crate::record::RunRecord;
@@ -35,7 +37,17 @@ pub struct SolverSimulator {
     pub simulation: SimulationSection,
     /// The solver entry point.
     pub simulate: SimulateFn,
+    /// Continue every run of a grid point from one shared [`Prelude`] (static equilibrium and
+    /// the roll-up to the wind entry, which do not depend on the wind speed) instead of calling
+    /// `simulate`; bit-identical results, about 15 % less work per run.
+    pub share_prelude: bool,
+    /// Recently built preludes, by grid point index (at most [`PRELUDES_KEPT`]).
+    preludes: Arc<Mutex<Vec<(usize, Arc<Prelude>)>>>,
 }
+
+/// Preludes kept by a [`SolverSimulator`] (a grid point's runs are sequential, so this only has
+/// to cover the points in flight).
+pub const PRELUDES_KEPT: usize = 16;
 
 impl SolverSimulator {
     /// A simulator for `model` with the sweep's simulation settings; runs stop at derailment and
@@ -52,7 +64,39 @@ impl SolverSimulator {
             options,
             simulation,
             simulate,
+            share_prelude: false,
+            preludes: Arc::new(Mutex::new(Vec::new())),
         }
+    }
+
+    /// The simulator of `xwind_solver`, sharing one prelude per grid point (see
+    /// [`Self::share_prelude`]).
+    pub fn solver(model: Model, simulation: SimulationSection) -> Self {
+        SolverSimulator {
+            share_prelude: true,
+            ..SolverSimulator::new(model, simulation, xwind_solver::simulate)
+        }
+    }
+
+    /// The prelude of `point` (built from `scenario` if not kept).
+    fn prelude(&self, point: &GridPoint, scenario: &Scenario) -> Result<Arc<Prelude>, InputError> {
+        let kept = |list: &Vec<(usize, Arc<Prelude>)>| {
+            list.iter()
+                .find(|(i, p)| *i == point.index && p.fits(&self.model, scenario, &self.options))
+                .map(|(_, p)| Arc::clone(p))
+        };
+        if let Some(p) = kept(&self.preludes.lock().unwrap_or_else(|e| e.into_inner())) {
+            return Ok(p);
+        }
+        // Built outside the lock: other points' runs go on meanwhile.
+        let p = Arc::new(Prelude::new(&self.model, scenario, &self.options)?);
+        let mut list = self.preludes.lock().unwrap_or_else(|e| e.into_inner());
+        list.retain(|(i, _)| *i != point.index);
+        if list.len() >= PRELUDES_KEPT {
+            list.remove(0);
+        }
+        list.push((point.index, Arc::clone(&p)));
+        Ok(p)
     }
 
     /// The scenario of one run.
@@ -70,7 +114,12 @@ impl SolverSimulator {
 impl Simulator for SolverSimulator {
     fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError> {
         let scenario = self.scenario(point, wind_ms);
-        let outcome = (self.simulate)(&self.model, &scenario, &self.options)?;
+        let outcome = if self.share_prelude {
+            let prelude = self.prelude(point, &scenario)?;
+            xwind_solver::simulate_from(&prelude, &self.model, &scenario, &self.options)?
+        } else {
+            (self.simulate)(&self.model, &scenario, &self.options)?
+        };
         Ok(RunRecord::from_outcome(&outcome))
     }
 }

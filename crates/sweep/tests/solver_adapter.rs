@@ -115,3 +115,27 @@ fn non_finite_margins_are_dropped() {
     assert_eq!(rec.criterion("unloading").unwrap().margin, None);
     assert_eq!(rec.criterion("nadal").unwrap().value, None);
 }
+
+#[test]
+fn the_shared_prelude_gives_the_records_of_runs_from_scratch() {
+    // The real solver, short runs on the rigid track: the second and third winds continue from the
+    // prelude the first built; every record equals the one of a run from scratch.
+    let model = Model::default_model().with_track(xwind_solver::TrackKind::Rigid);
+    let section = SimulationSection {
+        duration_s: 0.25,
+        dt_s: 1e-4,
+        wind_entry_s: 0.1,
+    };
+    let shared = SolverSimulator::solver(model.clone(), section.clone());
+    let scratch = SolverSimulator::new(model, section, xwind_solver::simulate);
+    assert!(shared.share_prelude && !scratch.share_prelude);
+    for wind in [20.0, 35.0, 50.0] {
+        let a = shared.run(&point(), wind).unwrap();
+        let b = scratch.run(&point(), wind).unwrap();
+        assert_eq!(
+            serde_json::to_string(&a).unwrap(),
+            serde_json::to_string(&b).unwrap(),
+            "U = {wind}"
+        );
+    }
+}
