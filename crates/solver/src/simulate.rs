@@ -194,7 +194,11 @@ pub struct Prelude {
 
 impl Prelude {
     /// Solve the static equilibrium and roll the vehicle up to the wind entry of `scenario`.
-    pub fn new(model: &Model, scenario: &Scenario, options: &Options) -> Result<Prelude, InputError> {
+    pub fn new(
+        model: &Model,
+        scenario: &Scenario,
+        options: &Options,
+    ) -> Result<Prelude, InputError> {
         let clock = Instant::now();
         let mut run = Run::start(model, scenario, options)?;
         run.advance(options, true);
@@ -420,7 +424,7 @@ impl Run {
                     h.rows.push(history_row(t, &st.q, &samples, &self.p0, sys));
                 }
             }
-            if let Some(reason) = diverged(&st.q, &st.v) {
+            if let Some(reason) = diverged(&st.q, &st.v, self.step % TRACK_CHECK_EVERY == 0) {
                 self.status = RunStatus::Diverged { at_s: t, reason };
                 return;
             }
@@ -439,7 +443,8 @@ impl Run {
                     self.max_normal = self.max_normal.max(w.normal);
                 }
             }
-            if self.detector.observe(t, &sys.contacts, &rise, car_roll) && options.stop_at_derailment
+            if self.detector.observe(t, &sys.contacts, &rise, car_roll)
+                && options.stop_at_derailment
             {
                 return;
             }
@@ -549,8 +554,13 @@ impl Run {
     }
 }
 
-/// NaN or a state beyond physical bounds.
-fn diverged(q: &[f64], v: &[f64]) -> Option<String> {
+/// The track state (over a thousand coordinates) is checked for non-finite values every this
+/// many steps; the vehicle every step. A non-finite track reaches the vehicle through the contact
+/// within a step, so this delays no detection that matters.
+const TRACK_CHECK_EVERY: u64 = 16;
+
+/// NaN or a state beyond physical bounds (the track part only if `track`).
+fn diverged(q: &[f64], v: &[f64], track: bool) -> Option<String> {
     if let Some(i) = q[..N_DOF]
         .iter()
         .chain(&v[..N_DOF])
@@ -561,7 +571,7 @@ fn diverged(q: &[f64], v: &[f64]) -> Option<String> {
             i % N_DOF
         ));
     }
-    if q[N_DOF..].iter().chain(&v[N_DOF..]).any(|x| !x.is_finite()) {
+    if track && (!all_finite(&q[N_DOF..]) || !all_finite(&v[N_DOF..])) {
         return Some("non-finite track state".into());
     }
     for b in 0..N_BODIES {
@@ -575,6 +585,15 @@ fn diverged(q: &[f64], v: &[f64]) -> Option<String> {
         }
     }
     None
+}
+
+/// Whether every value is finite. A branch-free OR over the exponent bits (all ones for ±∞ and
+/// NaN), which the compiler vectorizes: this runs over the whole track state at every step.
+fn all_finite(x: &[f64]) -> bool {
+    const EXPONENT: u64 = 0x7ff0_0000_0000_0000;
+    x.iter().fold(0u64, |bad, v| {
+        bad | u64::from(v.to_bits() & EXPONENT == EXPONENT)
+    }) == 0
 }
 
 fn history_row(
@@ -624,4 +643,24 @@ fn history_row(
         w.mz / 1e3,
     ]);
     r
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn all_finite_finds_nan_and_infinities_anywhere() {
+        let mut x = vec![0.0, -1.5e300, 1e-310, f64::MAX, -0.0];
+        assert!(all_finite(&x));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..x.len() {
+                let keep = x[i];
+                x[i] = bad;
+                assert!(!all_finite(&x), "{bad} at {i}");
+                x[i] = keep;
+            }
+        }
+        assert!(all_finite(&[]));
+    }
 }

@@ -228,11 +228,17 @@ fn runs_continued_from_a_shared_prelude_equal_runs_from_scratch() {
         let shared = xwind_solver::simulate_from(&prelude, &model, &sc, &opt).unwrap();
         let fresh = simulate(&model, &sc, &opt).unwrap();
         assert!(shared.summary.run.steps == fresh.summary.run.steps);
-        assert_eq!(comparable(shared.summary), comparable(fresh.summary), "U = {wind}");
+        assert_eq!(
+            comparable(shared.summary),
+            comparable(fresh.summary),
+            "U = {wind}"
+        );
     }
     // The wind really acts after the prelude: 12 and 30 m/s differ.
-    let a = xwind_solver::simulate_from(&prelude, &model, &scenario(12.0, 90.0, 0.3), &opt).unwrap();
-    let b = xwind_solver::simulate_from(&prelude, &model, &scenario(30.0, 90.0, 0.3), &opt).unwrap();
+    let a =
+        xwind_solver::simulate_from(&prelude, &model, &scenario(12.0, 90.0, 0.3), &opt).unwrap();
+    let b =
+        xwind_solver::simulate_from(&prelude, &model, &scenario(30.0, 90.0, 0.3), &opt).unwrap();
     let u = |s: &Summary| s.criteria["unloading"].value.unwrap();
     assert!(u(&b.summary) > u(&a.summary) + 0.1);
     // Another speed, the other windward side or other options do not fit (and fall back).

@@ -40,6 +40,7 @@ fn main() {
                 tolerance_ms: 0.1,
                 criteria: CRITERIA.iter().map(|s| s.to_string()).collect(),
                 secant_variable: var,
+                warm_start: false,
             };
             let (mut runs, mut reached, mut worst) = (Vec::new(), 0usize, 0.0f64);
             let mut by_method: BTreeMap<String, usize> = BTreeMap::new();

@@ -381,6 +381,7 @@ mod tests {
                 min: 0.0,
                 max: 60.0,
                 tolerance: 0.1,
+                warm_start: true,
             },
         )
     }
@@ -452,6 +453,7 @@ mod tests {
                 min: 5.0,
                 max: 60.0,
                 tolerance: 0.1,
+                warm_start: true,
             },
         );
         assert_eq!(a.safe_ms, None);

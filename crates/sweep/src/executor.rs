@@ -3,8 +3,10 @@
 //! else: a local rayon pool of `jobs` threads, every simulation journaled, journaled runs replayed
 //! instead of simulated, cancellation, progress through the [`Observer`], then the results file
 //! (`boundaries.json` or `study.json`) and `manifest.json`. Results do not depend on the thread
-//! count or on interruptions: each point's search depends only on its own observations, each
-//! study run only on its scenario, and results are assembled in grid order.
+//! count or on interruptions: each point's search depends only on its own observations and, with
+//! the warm start ([`crate::warm`]), on the finished points of lower levels (a level starts when
+//! the one before has finished); each study run depends only on its scenario; results are
+//! assembled in grid order.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -20,10 +22,11 @@ use crate::journal::{Journal, JournalHeader, JournalRecord, Replay, JOURNAL_FORM
 use crate::manifest::{Manifest, RunInfo, MANIFEST_FILE};
 use crate::progress::{Observer, Progress};
 use crate::record::RunRecord;
-use crate::search::{PointSearch, SearchConfig, Step};
+use crate::search::{Hint, PointSearch, SearchConfig, Step};
 use crate::simulator::Simulator;
 use crate::spec::{SweepMode, SweepSpec, WindRange};
 use crate::study::{Study, STUDY_FILE};
+use crate::warm::Schedule;
 use crate::PROGRAM_VERSION;
 
 /// How to run a sweep.
@@ -176,8 +179,9 @@ impl Shared<'_> {
         point: &GridPoint,
         config: &SearchConfig,
         range: &WindRange,
+        hints: Vec<Option<Hint>>,
     ) -> Result<PointBoundaries, SweepError> {
-        let mut search = PointSearch::new(config.clone());
+        let mut search = PointSearch::with_hints(config.clone(), hints);
         while let Step::Run(wind) = search.next() {
             let (record, reused) = self.simulate(point, wind)?;
             self.observer
@@ -264,14 +268,31 @@ pub fn run_sweep(
             let config = spec
                 .search_config()
                 .expect("a search sweep has a search configuration");
-            let results = pool.install(|| {
-                points
-                    .par_iter()
-                    .with_max_len(1)
-                    .map(|p| shared.search_point(p, &config, range))
-                    .collect()
-            });
-            let done = shared.collect(results)?;
+            // Level by level (warm start): a level's points in parallel, each warm-started from
+            // the finished points of lower levels around it.
+            let schedule = if config.warm_start {
+                Schedule::new(&spec.grid.vehicle_speed_kmh, &spec.grid.attack_angle_deg)
+            } else {
+                Schedule::cold(points.len())
+            };
+            let mut solved: Vec<Option<PointBoundaries>> = vec![None; points.len()];
+            for level in schedule.levels() {
+                let work: Vec<(&GridPoint, Vec<Option<Hint>>)> = level
+                    .iter()
+                    .map(|&i| (&points[i], schedule.hints(&points[i], &config, &solved)))
+                    .collect();
+                let results = pool.install(|| {
+                    work.into_par_iter()
+                        .with_max_len(1)
+                        .map(|(p, hints)| shared.search_point(p, &config, range, hints))
+                        .collect()
+                });
+                for b in shared.collect(results)? {
+                    let i = b.index;
+                    solved[i] = Some(b);
+                }
+            }
+            let done: Vec<PointBoundaries> = solved.into_iter().flatten().collect();
             let b = Boundaries::build(spec, range, done);
             let text = b.to_json();
             (SweepOutput::Boundaries(b), text, BOUNDARIES_FILE)

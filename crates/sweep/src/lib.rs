@@ -14,6 +14,8 @@
 //!   for tests.
 //! - [`PointSearch`]: the critical-speed search at one point, a plain serializable state machine
 //!   (see [`search`] for the algorithm).
+//! - [`warm::Schedule`]: the order of the grid points (hierarchical levels) and the predicted
+//!   critical speeds that warm-start each point's search from the points around it.
 //! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
 //!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
 //!   ([`Boundaries`], schema in `BOUNDARIES.md`) and `manifest.json` ([`Manifest`]).
@@ -42,6 +44,7 @@ pub mod simulator;
 pub mod spec;
 pub mod study;
 pub mod synthetic;
+pub mod warm;
 
 pub use boundaries::{Areas, Boundaries, PointBoundaries, Surfaces, SweepTotals};
 pub use compare::{Comparison, ComparisonRow};
@@ -53,8 +56,8 @@ pub use manifest::Manifest;
 pub use progress::{NoObserver, Observer, Progress};
 pub use record::{CriterionObs, RunRecord};
 pub use search::{
-    CriticalSpeed, Observation, PointSearch, Proposal, SearchConfig, SearchFlag, SearchStatus,
-    SecantVariable, Step, StepMethod, MARGIN_NOISE, WIND_RESOLUTION_MS,
+    CriticalSpeed, Hint, Observation, PointSearch, Proposal, SearchConfig, SearchFlag,
+    SearchStatus, SecantVariable, Step, StepMethod, MARGIN_NOISE, WIND_RESOLUTION_MS,
 };
 pub use simulator::{SimulateFn, Simulator, SolverSimulator};
 pub use spec::{
@@ -71,4 +74,4 @@ pub const PROGRAM_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// Version of the search algorithm; part of the configuration hash, so that a journal written by
 /// a different algorithm is not replayed.
-pub const SEARCH_VERSION: &str = "illinois-pchip-u2/2";
+pub const SEARCH_VERSION: &str = "illinois-pchip-u2-warm/3";

@@ -53,6 +53,9 @@ pub struct SearchInfo {
     pub wind_resolution_ms: f64,
     /// Zero wind (when U_min = 0) is taken as not exceeded without a run.
     pub zero_wind_assumed_safe: bool,
+    /// Grid points searched in levels, warm-started from their neighbours (`xwind_sweep::warm`).
+    #[serde(default)]
+    pub warm_start: bool,
 }
 
 /// This session's execution.
@@ -160,6 +163,7 @@ impl Manifest {
                 secant_variable: c.secant_variable,
                 wind_resolution_ms: WIND_RESOLUTION_MS,
                 zero_wind_assumed_safe: c.u_min_ms == 0.0,
+                warm_start: c.warm_start,
             }),
             run,
             outputs: vec![

@@ -37,6 +37,17 @@
 //!   tolerance (*converged*, U_cr = `hi`), not exceeded at U_max, exceeded at U_min, or *diverged
 //!   in bracket* (below).
 //!
+//! **Warm start** ([`PointSearch::with_hints`], used by the sweep from the grid points around
+//! this one, see [`crate::warm`]). A criterion with a predicted U_cr h and probe step δ is first
+//! probed beside the prediction instead of bracketed from U_max: at the smallest h + δ·2^k
+//! (k = 0, 1, …) above its largest wind not exceeded while nothing near h is exceeded, then at
+//! the largest h − δ·2^k below its smallest exceeded wind. The probes stop when the bracket is no
+//! wider than 2.5·δ (or a probe would leave the range, come within 0.1·tol of an observed wind,
+//! or a run was unknown), and the steps above take over. Warm-start probes are chosen before any
+//! other step (widest interval first). An exact prediction with δ ≤ tol/2 is bracketed by two
+//! runs; an error e costs about log₂(e/δ) more. Hints never change what a result means: U_cr is
+//! still the exceeded end of a bracket of observed runs no wider than the tolerance.
+//!
 //! **Above derailment.** A criterion not exceeded below the lowest derailing wind is not searched
 //! above it: there the vehicle has derailed (runs stop at derailment, so their criteria are cut
 //! short) and the paper's boundaries lie between B_W and B_D. It waits until the `derailment`
@@ -137,6 +148,25 @@ pub struct SearchConfig {
     /// Variable of the secant step.
     #[serde(default)]
     pub secant_variable: SecantVariable,
+    /// Whether the sweep warm-starts points from their neighbours ([`crate::warm`]).
+    #[serde(default = "yes")]
+    pub warm_start: bool,
+}
+
+fn yes() -> bool {
+    true
+}
+
+/// A criterion's predicted critical speed at a grid point (warm start, from neighbouring grid
+/// points already solved): the search first probes `wind_ms ± step_ms` and widens the step by
+/// doubling until the crossing is bracketed, instead of bracketing from U_max down.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Hint {
+    /// Predicted U_cr, m/s.
+    pub wind_ms: f64,
+    /// First probe distance from the prediction, m/s (> 0).
+    pub step_ms: f64,
 }
 
 /// What to do next.
@@ -160,6 +190,8 @@ pub enum StepMethod {
     Bisection,
     /// A step moved to close the bracket within the tolerance.
     Closing,
+    /// A probe beside the criterion's predicted critical speed (warm start, [`Hint`]).
+    Hint,
 }
 
 /// The next wind and why.
@@ -333,6 +365,9 @@ pub struct PointSearch {
     config: SearchConfig,
     observations: Vec<Observation>,
     states: Vec<CriterionState>,
+    /// Warm-start predictions per criterion (configuration order; empty: none).
+    #[serde(default)]
+    hints: Vec<Option<Hint>>,
 }
 
 /// Round a wind to [`WIND_RESOLUTION_MS`].
@@ -363,7 +398,30 @@ impl PointSearch {
             config,
             observations: Vec::new(),
             states,
+            hints: Vec::new(),
         }
+    }
+
+    /// A fresh search warm-started with predicted critical speeds (configuration order; `None`:
+    /// no prediction for that criterion). Hints only change which winds are simulated first:
+    /// every result is still a bracket of observed runs no wider than the tolerance.
+    pub fn with_hints(config: SearchConfig, hints: Vec<Option<Hint>>) -> PointSearch {
+        let n = config.criteria.len();
+        let mut s = PointSearch::new(config);
+        s.hints = hints
+            .into_iter()
+            .chain(std::iter::repeat(None))
+            .take(n)
+            .map(|h| {
+                h.filter(|h| h.wind_ms.is_finite() && h.step_ms.is_finite() && h.step_ms > 0.0)
+            })
+            .collect();
+        s
+    }
+
+    /// The warm-start predictions (configuration order; empty: a cold search).
+    pub fn hints(&self) -> &[Option<Hint>] {
+        &self.hints
     }
 
     /// The configuration.
@@ -418,10 +476,18 @@ impl PointSearch {
                 Plan::Resolved { .. } | Plan::Waiting => None,
             })
             .collect();
-        // The widest open interval (ties: the first criterion).
+        // The widest open interval (ties: the first criterion). Warm-start probes go first: the
+        // brackets they find often settle other criteria too (those above the derailment
+        // boundary need no run at U_max once `derailment` is bracketed).
+        let probing = plans
+            .iter()
+            .any(|p| p.as_ref().is_some_and(|p| p.method == StepMethod::Hint));
         let mut widest: Option<usize> = None;
         for (i, p) in plans.iter().enumerate() {
-            if let Some(p) = p {
+            if let Some(p) = p
+                .as_ref()
+                .filter(|p| !probing || p.method == StepMethod::Hint)
+            {
                 let wider = match widest.and_then(|w| plans[w].as_ref()) {
                     Some(best) => p.width > best.width,
                     None => true,
@@ -442,7 +508,10 @@ impl PointSearch {
             let mut best_dist = f64::INFINITY;
             for (i, p) in plans.iter().enumerate() {
                 let Some(p) = p else { continue };
-                let own_step = matches!(p.method, StepMethod::Secant | StepMethod::Closing);
+                let own_step = matches!(
+                    p.method,
+                    StepMethod::Secant | StepMethod::Closing | StepMethod::Hint
+                );
                 let inside = p.wind >= a + 0.25 * w.width && p.wind <= b - 0.25 * w.width;
                 if i != widest && own_step && inside && (p.wind - mid).abs() < best_dist {
                     best_dist = (p.wind - mid).abs();
@@ -468,7 +537,7 @@ impl PointSearch {
             if p.wind_ms == wind_ms {
                 if let Some(i) = self.states.iter().position(|s| s.key == p.criterion) {
                     let s = &mut self.states[i];
-                    if let Some(w) = p.width_ms {
+                    if let (Some(w), false) = (p.width_ms, p.method == StepMethod::Hint) {
                         s.targeted_widths.push(w);
                     }
                     s.last_method = Some(p.method);
@@ -656,6 +725,9 @@ impl PointSearch {
             interval: (u_min, u_max),
         };
         let resolved = |status, unknown_at| Plan::Resolved { status, unknown_at };
+        if let Some(probe) = self.hint_probe(i, samples, ends) {
+            return probe;
+        }
 
         match hi {
             None => match class_at(u_max) {
@@ -735,6 +807,57 @@ impl PointSearch {
                 }
             }
         }
+    }
+
+    /// Warm start: the next probe beside criterion `i`'s predicted critical speed h, or `None`
+    /// to search as without a hint. With probe step δ: while nothing is exceeded, probe the
+    /// smallest of h + δ·2^k (k = 0, 1, …) above the largest wind not exceeded; once the crossing
+    /// is known to lie below h + δ, probe the largest of h − δ·2^k below the smallest exceeded
+    /// wind. The hint phase ends (the secant takes over) when the bracket is no wider than 2.5·δ,
+    /// when a probe would leave the search range or come within 0.1·tol of an observed wind, or
+    /// when a run of this criterion was unknown.
+    fn hint_probe(&self, i: usize, samples: &[Sample], ends: Ends) -> Option<Plan> {
+        let h = (*self.hints.get(i)?)?;
+        if samples.iter().any(|s| s.class == Class::Unknown) {
+            return None;
+        }
+        let cfg = &self.config;
+        let (u_min, u_max, tol) = (cfg.u_min_ms, cfg.u_max_ms, cfg.tolerance_ms);
+        let lo = ends.lo.map_or(u_min, |e| e.wind);
+        let hi = ends.hi.map(|e| e.wind);
+        let top = hi.unwrap_or(u_max);
+        if top - lo <= 2.5 * h.step_ms {
+            return None;
+        }
+        let (c, d) = (h.wind_ms, h.step_ms);
+        // A probe may come close to a bracket end (that is its purpose), but no closer than the
+        // 0.1·tol every requested wind keeps from every observed one.
+        let gap = 0.1 * tol;
+        let wind = if hi.is_none_or(|x| x > c + 1.25 * d) {
+            // Nothing exceeded near the prediction yet: probe above it (widening past `lo`).
+            let mut k = d;
+            while c + k <= lo + gap {
+                k *= 2.0;
+            }
+            c + k
+        } else {
+            // The crossing lies below c + 1.25·δ: probe below it (widening below `hi`).
+            let mut k = d;
+            while c - k >= top - gap {
+                k *= 2.0;
+            }
+            c - k
+        };
+        let wind = round_wind(wind);
+        let clear = wind >= lo + gap && wind <= top - gap;
+        let in_range = wind > u_min && wind < u_max;
+        let fresh = samples.iter().all(|s| (s.wind - wind).abs() >= gap);
+        (clear && in_range && fresh).then_some(Plan::Open {
+            width: hi.map_or(f64::INFINITY, |x| x - lo),
+            wind,
+            method: StepMethod::Hint,
+            interval: (lo, top),
+        })
     }
 
     /// Illinois step in the configured variable, or `None` to bisect.

@@ -42,8 +42,11 @@ pub struct SolverSimulator {
     /// `simulate`; bit-identical results, about 15 % less work per run.
     pub share_prelude: bool,
     /// Recently built preludes, by grid point index (at most [`PRELUDES_KEPT`]).
-    preludes: Arc<Mutex<Vec<(usize, Arc<Prelude>)>>>,
+    preludes: Arc<Mutex<Kept>>,
 }
+
+/// Preludes kept, by grid point index.
+type Kept = Vec<(usize, Arc<Prelude>)>;
 
 /// Preludes kept by a [`SolverSimulator`] (a grid point's runs are sequential, so this only has
 /// to cover the points in flight).
@@ -80,7 +83,7 @@ impl SolverSimulator {
 
     /// The prelude of `point` (built from `scenario` if not kept).
     fn prelude(&self, point: &GridPoint, scenario: &Scenario) -> Result<Arc<Prelude>, InputError> {
-        let kept = |list: &Vec<(usize, Arc<Prelude>)>| {
+        let kept = |list: &Kept| {
             list.iter()
                 .find(|(i, p)| *i == point.index && p.fits(&self.model, scenario, &self.options))
                 .map(|(_, p)| Arc::clone(p))

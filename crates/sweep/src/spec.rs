@@ -105,6 +105,10 @@ fn default_tolerance() -> f64 {
     0.1
 }
 
+fn default_warm_start() -> bool {
+    true
+}
+
 impl Default for SimulationSection {
     fn default() -> Self {
         SimulationSection {
@@ -138,6 +142,11 @@ pub struct WindRange {
     /// max − min).
     #[serde(default = "default_tolerance")]
     pub tolerance: f64,
+    /// Warm start (default true): search the grid points in hierarchical levels and start each
+    /// point's search from critical speeds interpolated from the points around it (see
+    /// `xwind_sweep::warm`); false searches every point from scratch, all in parallel.
+    #[serde(default = "default_warm_start")]
+    pub warm_start: bool,
 }
 
 /// The winds of a parameter study (`"study": { "wind_speed_ms": [..] }`).
@@ -615,6 +624,7 @@ impl SweepSpec {
             tolerance_ms: w.tolerance,
             criteria: self.criteria.clone(),
             secant_variable: SecantVariable::default(),
+            warm_start: w.warm_start,
         })
     }
 

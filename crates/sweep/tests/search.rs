@@ -20,6 +20,7 @@ fn config(criteria: &[&str], u_min: f64, u_max: f64, tol: f64) -> SearchConfig {
         tolerance_ms: tol,
         criteria: criteria.iter().map(|s| s.to_string()).collect(),
         secant_variable: Default::default(),
+        warm_start: false,
     }
 }
 
@@ -453,4 +454,89 @@ fn winds_are_rounded_and_never_repeated() {
     for w in winds.windows(2) {
         assert!(w[1] - w[0] >= 0.01 - 1e-9, "winds too close: {w:?}");
     }
+}
+
+fn run_hinted(
+    cfg: SearchConfig,
+    hints: Vec<Option<xwind_sweep::Hint>>,
+    fns: &[(&'static str, Margin)],
+) -> PointSearch {
+    PointSearch::with_hints(cfg, hints).run_with(|u| {
+        let m: Vec<(&str, f64)> = fns.iter().map(|(k, f)| (*k, f(u))).collect();
+        record(&m)
+    })
+}
+
+fn hint(wind_ms: f64, step_ms: f64) -> Option<xwind_sweep::Hint> {
+    Some(xwind_sweep::Hint { wind_ms, step_ms })
+}
+
+#[test]
+fn an_exact_hint_brackets_the_root_in_two_runs() {
+    let fns: Vec<(&'static str, Margin)> = vec![("nadal", Box::new(|u: f64| u / 27.3 - 1.0))];
+    let cold = run(config(&["nadal"], 0.0, 60.0, 0.1), &fns);
+    let warm = run_hinted(
+        config(&["nadal"], 0.0, 60.0, 0.1),
+        vec![hint(27.31, 0.045)],
+        &fns,
+    );
+    let r = &warm.results()[0].1;
+    assert_eq!(r.status, SearchStatus::Converged);
+    let (lo, hi) = (r.lo_ms.unwrap(), r.hi_ms.unwrap());
+    assert!(lo <= 27.3 && 27.3 <= hi && hi - lo <= 0.1, "[{lo}, {hi}]");
+    assert_eq!(warm.runs(), 2, "probes at 27.355 and 27.265");
+    assert!(cold.runs() > 2, "cold: {}", cold.runs());
+}
+
+#[test]
+fn a_wrong_hint_costs_doublings_but_finds_the_same_root() {
+    // Hints 8 m/s above and below the roots, with a yes/no criterion among them.
+    let fns: Vec<(&'static str, Margin)> = vec![
+        ("nadal", Box::new(|u: f64| (u / 20.0).powi(2) - 1.0)),
+        ("axle_sum", Box::new(|u: f64| u / 35.0 - 1.0)),
+        ("derailment", step(41.7)),
+    ];
+    let keys = ["nadal", "axle_sum", "derailment"];
+    let roots = [20.0, 35.0, 41.7];
+    for offset in [-8.0, 8.0] {
+        let hints = roots.iter().map(|r| hint(r + offset, 0.05)).collect();
+        let s = run_hinted(config(&keys, 0.0, 60.0, 0.1), hints, &fns);
+        for ((key, r), root) in s.results().into_iter().zip(roots) {
+            assert_eq!(r.status, SearchStatus::Converged, "{key}");
+            let (lo, hi) = (r.lo_ms.unwrap(), r.hi_ms.unwrap());
+            assert!(
+                lo <= root + 1e-6 && root <= hi + 1e-6 && hi - lo <= 0.1 + 1e-12,
+                "{key} (hint {offset:+}): root {root} not in [{lo}, {hi}]"
+            );
+        }
+        // log2(8 / 0.05) ≈ 7.3 doublings at most per criterion, then the secant or bisection.
+        assert!(s.runs() <= 40, "offset {offset}: {} runs", s.runs());
+    }
+}
+
+#[test]
+fn hints_outside_the_range_or_on_unreached_criteria_change_nothing_reported() {
+    // Not reached below U_max despite a hint inside the range; a hint above U_max is ignored.
+    let fns: Vec<(&'static str, Margin)> = vec![
+        ("nadal", Box::new(|u: f64| u / 80.0 - 1.0)),
+        ("axle_sum", Box::new(|u: f64| u / 35.0 - 1.0)),
+    ];
+    let s = run_hinted(
+        config(&["nadal", "axle_sum"], 0.0, 60.0, 0.1),
+        vec![hint(50.0, 0.5), hint(75.0, 0.5)],
+        &fns,
+    );
+    let r = s.results_map();
+    assert_eq!(r["nadal"].status, SearchStatus::NotReached);
+    assert_eq!(r["axle_sum"].status, SearchStatus::Converged);
+    let (lo, hi) = (r["axle_sum"].lo_ms.unwrap(), r["axle_sum"].hi_ms.unwrap());
+    assert!(lo <= 35.0 && 35.0 <= hi && hi - lo <= 0.1);
+    // The warm-start probes are labelled as such.
+    let first = PointSearch::with_hints(
+        config(&["nadal", "axle_sum"], 0.0, 60.0, 0.1),
+        vec![hint(50.0, 0.5), None],
+    )
+    .proposal()
+    .unwrap();
+    assert_eq!((first.wind_ms, first.method), (50.5, StepMethod::Hint));
 }

@@ -1,0 +1,93 @@
+//! Warm start across the grid (`xwind_sweep::warm`) on the synthetic simulator, a fig13-sized
+//! grid (9 speeds × 7 angles): the same statuses as a cold search, every converged U_cr within
+//! the tolerance above the true crossing, fewer simulations, and thread-count independence.
+
+mod common;
+
+use common::{options, read, scratch};
+use xwind_sweep::synthetic::{SyntheticPhysics, SyntheticSimulator};
+use xwind_sweep::{run_sweep, NoObserver, SearchStatus, SweepReport, SweepSpec};
+
+fn spec(warm: bool) -> SweepSpec {
+    SweepSpec::from_json(&format!(
+        r#"{{
+  "name": "warm",
+  "model": {{ "vehicle": "crh380a", "track": "rigid", "aero": "ice2-estimate" }},
+  "grid": {{ "vehicle_speed_kmh": [200, 225, 250, 275, 300, 325, 350, 375, 400],
+             "attack_angle_deg": [45, 60, 75, 90, 105, 120, 135] }},
+  "wind_speed_ms": {{ "min": 0.0, "max": 60.0, "tolerance": 0.1, "warm_start": {warm} }},
+  "criteria": "all"
+}}"#
+    ))
+    .expect("valid sweep")
+}
+
+fn run(warm: bool, jobs: usize) -> (SweepReport, String, usize) {
+    let dir = scratch(if warm { "warm" } else { "cold" });
+    let sim = SyntheticSimulator::default();
+    let report = run_sweep(&spec(warm), &sim, &options(&dir, jobs), &NoObserver).unwrap();
+    let text = read(&dir, "boundaries.json");
+    (report, text, sim.run_count())
+}
+
+#[test]
+fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
+    let (cold, _, cold_runs) = run(false, 2);
+    let (warm, _, warm_runs) = run(true, 2);
+    let phys = SyntheticPhysics::default();
+    let (cb, wb) = (cold.boundaries().unwrap(), warm.boundaries().unwrap());
+    assert_eq!(cb.points.len(), 63);
+    for (c, w) in cb.points.iter().zip(&wb.points) {
+        for (key, wc) in &w.criteria {
+            let cc = &c.criteria[key];
+            assert_eq!(wc.status, cc.status, "{key} at point {}", w.index);
+            if wc.status == SearchStatus::Converged {
+                let truth = phys
+                    .true_critical(key, w.vehicle_speed_kmh, w.attack_angle_deg, 0.0, 60.0)
+                    .unwrap();
+                let u = wc.u_cr_ms.unwrap();
+                // U_cr is the exceeded end of a bracket no wider than the tolerance (the
+                // synthetic ripple can move a crossing by a few mm/s).
+                assert!(
+                    u >= truth - 0.01 && u <= truth + 0.1 + 0.01,
+                    "{key} at point {}: {u} vs true {truth}",
+                    w.index
+                );
+            }
+        }
+    }
+    let schedule = xwind_sweep::warm::Schedule::new(
+        &spec(true).grid.vehicle_speed_kmh,
+        &spec(true).grid.attack_angle_deg,
+    );
+    for (l, pts) in schedule.levels().iter().enumerate() {
+        let mean = |b: &xwind_sweep::Boundaries| {
+            pts.iter().map(|&p| b.points[p].runs).sum::<usize>() as f64 / pts.len() as f64
+        };
+        println!(
+            "level {l}: {} points, runs per point cold {:.1}, warm {:.1}",
+            pts.len(),
+            mean(cb),
+            mean(wb)
+        );
+    }
+    let per_point = |n: usize| n as f64 / 63.0;
+    println!(
+        "cold {cold_runs} runs ({:.1}/point), warm {warm_runs} ({:.1}/point)",
+        per_point(cold_runs),
+        per_point(warm_runs)
+    );
+    assert_eq!(cold_runs, cold.simulations_run);
+    // Pinned (deterministic). The synthetic criteria are smooth, so the cold secant is already
+    // near its best here (≈ 2 runs per cluster of criteria); the gain is at the points of the
+    // last steps (predicted from neighbours one grid step away). The real model's margins are
+    // rougher and the gain larger: fig12a went from 34.0 to 24.6 runs per point.
+    assert_eq!((cold_runs, warm_runs), (1426, 1333));
+}
+
+#[test]
+fn warm_start_results_do_not_depend_on_the_thread_count() {
+    let (_, one, _) = run(true, 1);
+    let (_, three, _) = run(true, 3);
+    assert_eq!(one, three);
+}
