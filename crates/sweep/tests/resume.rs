@@ -44,13 +44,14 @@ fn a_finished_sweep_rerun_simulates_nothing() {
     );
 }
 
-#[test]
-fn interrupted_sweep_resumes_to_identical_boundaries() {
+/// Interrupt the tiny sweep after `after` runs, resume it, and compare with an uninterrupted run;
+/// returns whether the interrupted journal had runs of the warm-started 300 km/h points.
+fn interrupt_and_resume(after: usize) -> bool {
     let expected = reference(1);
     let dir = scratch("interrupted");
     let cancel = Arc::new(AtomicBool::new(false));
     let sim = SyntheticSimulator {
-        cancel_after: Some((37, cancel.clone())),
+        cancel_after: Some((after, cancel.clone())),
         ..Default::default()
     };
     let mut opts = options(&dir, 2);
@@ -66,14 +67,30 @@ fn interrupted_sweep_resumes_to_identical_boundaries() {
         "every finished run is in the journal"
     );
     assert!(
-        (37..=38).contains(&journaled),
+        (after..=after + 1).contains(&journaled),
         "at most the runs in flight finish: {journaled}"
     );
+
+    let warm_started = read(&dir, "journal.jsonl").contains("\"vehicle_speed_kmh\":300.0");
 
     let sim2 = SyntheticSimulator::default();
     let report = run_sweep(&tiny_spec(), &sim2, &options(&dir, 1), &NoObserver).unwrap();
     assert_eq!(report.simulations_reused, journaled);
     assert_eq!(read(&dir, "boundaries.json"), expected);
+    warm_started
+}
+
+#[test]
+fn interrupted_sweep_resumes_to_identical_boundaries() {
+    // During the first warm-start step (the grid's corners) …
+    assert!(!interrupt_and_resume(37));
+}
+
+#[test]
+fn sweep_interrupted_in_a_warm_started_step_resumes_to_identical_boundaries() {
+    // … and during the second (300 km/h, predicted from 250 and 350 km/h), after the four
+    // corner points.
+    assert!(interrupt_and_resume(110));
 }
 
 #[test]
