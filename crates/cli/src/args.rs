@@ -174,4 +174,8 @@ pub struct BenchArgs {
     /// Leave out the sweep part (sweeps/quick.json).
     #[arg(long)]
     pub no_sweep: bool,
+    /// Runs per track: the real-time factor reported is that of the fastest (the least disturbed
+    /// by other work on the machine), the median beside it (1 … 50).
+    #[arg(long, default_value_t = 3)]
+    pub repeat: u32,
 }

@@ -1,6 +1,6 @@
 //! `xwind bench` (SPEC §9): real-time factor of the default 300 km/h, 90°, 20 m/s run on one thread,
-//! on the ballasted and the rigid track, and the wall time and simulations per grid point of
-//! `sweeps/quick.json`, printed as one JSON object.
+//! on the ballasted and the rigid track (fastest and median of `--repeat` runs), and the wall time
+//! and simulations per grid point of `sweeps/quick.json`, printed as one JSON object.
 
 use serde_json::json;
 use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
@@ -8,18 +8,33 @@ use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
 use crate::args::BenchArgs;
 use crate::BadInput;
 
-fn one(kind: TrackKind, duration: f64) -> anyhow::Result<serde_json::Value> {
+/// `repeat` runs on one track: the fastest run's real-time factor, the median, every wall time.
+fn one(kind: TrackKind, duration: f64, repeat: u32) -> anyhow::Result<serde_json::Value> {
     let model = Model::default_model().with_track(kind);
     let scenario = Scenario {
         duration_s: duration,
         ..Scenario::default()
     };
-    let out =
-        simulate(&model, &scenario, &Options::default()).map_err(|e| BadInput(e.to_string()))?;
-    let r = &out.summary.run;
-    Ok(
-        json!({ "real_time_factor": r.real_time_factor, "wall_s": r.wall_s, "steps": r.steps, "simulated_s": r.simulated_s }),
-    )
+    let mut walls = Vec::new();
+    let (mut steps, mut simulated) = (0, 0.0);
+    for _ in 0..repeat {
+        let out = simulate(&model, &scenario, &Options::default())
+            .map_err(|e| BadInput(e.to_string()))?;
+        let r = &out.summary.run;
+        walls.push(r.wall_s);
+        (steps, simulated) = (r.steps, r.simulated_s);
+    }
+    let mut sorted = walls.clone();
+    sorted.sort_by(f64::total_cmp);
+    let rtf = |wall: f64| if wall > 0.0 { simulated / wall } else { 0.0 };
+    Ok(json!({
+        "real_time_factor": rtf(sorted[0]),
+        "real_time_factor_median": rtf(sorted[sorted.len() / 2]),
+        "wall_s": sorted[0],
+        "wall_s_runs": walls,
+        "steps": steps,
+        "simulated_s": simulated,
+    }))
 }
 
 /// The sweep part: `sweeps/quick.json` (embedded), from scratch in a temporary directory, on all
@@ -57,8 +72,11 @@ fn sweep() -> anyhow::Result<serde_json::Value> {
 
 /// Run the benchmark.
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
-    let ballasted = one(TrackKind::Ballasted, a.duration_s)?;
-    let rigid = one(TrackKind::Rigid, a.duration_s)?;
+    if !(1..=50).contains(&a.repeat) {
+        return Err(BadInput(format!("--repeat: must be in 1 … 50, got {}", a.repeat)).into());
+    }
+    let ballasted = one(TrackKind::Ballasted, a.duration_s, a.repeat)?;
+    let rigid = one(TrackKind::Rigid, a.duration_s, a.repeat)?;
     let sweep = if a.no_sweep {
         serde_json::Value::Null
     } else {

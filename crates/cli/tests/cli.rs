@@ -177,6 +177,49 @@ fn bad_input_gives_one_line_and_exit_code_two() {
     );
 }
 
+#[test]
+fn bench_reports_the_fastest_of_repeated_runs() {
+    let out = xwind()
+        .args([
+            "bench",
+            "--no-sweep",
+            "--duration-s",
+            "0.05",
+            "--repeat",
+            "2",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    for track in ["ballasted", "rigid"] {
+        let b = &v[track];
+        let walls: Vec<f64> = b["wall_s_runs"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|w| w.as_f64().unwrap())
+            .collect();
+        assert_eq!(walls.len(), 2);
+        let fastest = walls.iter().copied().fold(f64::INFINITY, f64::min);
+        assert_eq!(b["wall_s"].as_f64(), Some(fastest));
+        // 0.25 s simulated (0.2 s before the wind entry + 0.05 s), 2500 steps of 1e-4 s.
+        let simulated = b["simulated_s"].as_f64().unwrap();
+        assert!((simulated - 0.25).abs() < 1e-9);
+        assert_eq!(b["steps"].as_u64(), Some(2500));
+        let rtf = b["real_time_factor"].as_f64().unwrap();
+        assert!((rtf - simulated / fastest).abs() < 1e-9 * rtf);
+        assert!(b["real_time_factor_median"].as_f64().unwrap() <= rtf);
+    }
+    assert!(v["sweep"].is_null());
+    let e = bad(&["bench", "--no-sweep", "--repeat", "0"]);
+    assert!(e.contains("--repeat") && e.contains("1 … 50"), "{e}");
+}
+
 fn journal_records(dir: &Path) -> usize {
     std::fs::read_to_string(dir.join("journal.jsonl"))
         .map(|t| t.lines().count().saturating_sub(1))
