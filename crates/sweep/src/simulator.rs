@@ -39,7 +39,8 @@ pub struct SolverSimulator {
     pub simulate: SimulateFn,
     /// Continue every run of a grid point from one shared [`Prelude`] (static equilibrium and
     /// the roll-up to the wind entry, which do not depend on the wind speed) instead of calling
-    /// `simulate`; bit-identical results, about 15 % less work per run.
+    /// `simulate`; bit-identical results, and each run saves the static solve and the first
+    /// 0.2 s (about 13 % of a full 3.2 s run).
     pub share_prelude: bool,
     /// Recently built preludes, by grid point index (at most [`PRELUDES_KEPT`]).
     preludes: Arc<Mutex<Kept>>,
