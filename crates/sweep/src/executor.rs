@@ -4,9 +4,9 @@
 //! instead of simulated, cancellation, progress through the [`Observer`], then the results file
 //! (`boundaries.json` or `study.json`) and `manifest.json`. Results do not depend on the thread
 //! count or on interruptions: each point's search depends only on its own observations and, with
-//! the warm start ([`crate::warm`]), on the finished points of lower levels (a level starts when
-//! the one before has finished); each study run depends only on its scenario; results are
-//! assembled in grid order.
+//! the warm start ([`crate::warm`]), on the finished points it is predicted from (it starts only
+//! once they have finished); each study run depends only on its scenario; results are assembled
+//! in grid order.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -206,6 +206,101 @@ impl Shared<'_> {
         Ok(record)
     }
 
+    /// Search every point of `schedule` on `threads` threads. A point starts as soon as the
+    /// points its warm start is predicted from ([`Schedule::dependencies`]) have finished, the
+    /// lowest (step, index) first; its hints depend only on those points, so results do not
+    /// depend on timing. On an error no new point starts; the first error other than an
+    /// interruption is returned, else the interruption. Results in grid order.
+    fn search_scheduled(
+        &self,
+        schedule: &Schedule,
+        points: &[GridPoint],
+        config: &SearchConfig,
+        range: &WindRange,
+        threads: usize,
+    ) -> Result<Vec<PointBoundaries>, SweepError> {
+        struct Board {
+            ready: std::collections::BTreeSet<(usize, usize)>,
+            waiting_on: Vec<usize>,
+            solved: Vec<Option<PointBoundaries>>,
+            running: usize,
+            error: Option<SweepError>,
+        }
+        let n = points.len();
+        let mut dependents = vec![Vec::new(); n];
+        let mut waiting_on = vec![0; n];
+        for p in 0..n {
+            for d in schedule.dependencies(p) {
+                dependents[d].push(p);
+                waiting_on[p] += 1;
+            }
+        }
+        let ready = (0..n)
+            .filter(|&p| waiting_on[p] == 0)
+            .map(|p| (schedule.level(p), p))
+            .collect();
+        let board = std::sync::Mutex::new(Board {
+            ready,
+            waiting_on,
+            solved: vec![None; n],
+            running: 0,
+            error: None,
+        });
+        let wake = std::sync::Condvar::new();
+        let lock = || board.lock().unwrap_or_else(|e| e.into_inner());
+        let worker = || loop {
+            let (p, hints) = {
+                let mut b = lock();
+                loop {
+                    if b.error.is_some() || (b.ready.is_empty() && b.running == 0) {
+                        return;
+                    }
+                    if let Some(first) = b.ready.pop_first() {
+                        b.running += 1;
+                        let p = first.1;
+                        break (p, schedule.hints(&points[p], config, &b.solved));
+                    }
+                    b = wake.wait(b).unwrap_or_else(|e| e.into_inner());
+                }
+            };
+            let result = self.search_point(&points[p], config, range, hints);
+            let mut b = lock();
+            b.running -= 1;
+            match result {
+                Ok(r) => {
+                    b.solved[p] = Some(r);
+                    for &d in &dependents[p] {
+                        b.waiting_on[d] -= 1;
+                        if b.waiting_on[d] == 0 {
+                            b.ready.insert((schedule.level(d), d));
+                        }
+                    }
+                }
+                Err(e) => {
+                    let keep = matches!(b.error, None | Some(SweepError::Interrupted { .. }));
+                    if keep {
+                        b.error = Some(e);
+                    }
+                }
+            }
+            wake.notify_all();
+        };
+        std::thread::scope(|s| {
+            for i in 0..threads.max(1) {
+                std::thread::Builder::new()
+                    .name(format!("xwind-sweep-{i}"))
+                    .spawn_scoped(s, worker)
+                    .expect("spawn a sweep thread");
+            }
+        });
+        let b = board.into_inner().unwrap_or_else(|e| e.into_inner());
+        match b.error {
+            Some(SweepError::Interrupted { .. }) => Err(self.interrupted()),
+            Some(e) => Err(e),
+            None => Ok(b.solved.into_iter().flatten().collect()),
+        }
+    }
+
     /// The results in order, or the first error (an interruption once every unit has stopped).
     fn collect<T>(&self, results: Vec<Result<T, SweepError>>) -> Result<Vec<T>, SweepError> {
         let mut done = Vec::with_capacity(results.len());
@@ -268,31 +363,13 @@ pub fn run_sweep(
             let config = spec
                 .search_config()
                 .expect("a search sweep has a search configuration");
-            // Level by level (warm start): a level's points in parallel, each warm-started from
-            // the finished points of lower levels around it.
             let schedule = if config.warm_start {
                 Schedule::new(&spec.grid.vehicle_speed_kmh, &spec.grid.attack_angle_deg)
             } else {
                 Schedule::cold(points.len())
             };
-            let mut solved: Vec<Option<PointBoundaries>> = vec![None; points.len()];
-            for level in schedule.levels() {
-                let work: Vec<(&GridPoint, Vec<Option<Hint>>)> = level
-                    .iter()
-                    .map(|&i| (&points[i], schedule.hints(&points[i], &config, &solved)))
-                    .collect();
-                let results = pool.install(|| {
-                    work.into_par_iter()
-                        .with_max_len(1)
-                        .map(|(p, hints)| shared.search_point(p, &config, range, hints))
-                        .collect()
-                });
-                for b in shared.collect(results)? {
-                    let i = b.index;
-                    solved[i] = Some(b);
-                }
-            }
-            let done: Vec<PointBoundaries> = solved.into_iter().flatten().collect();
+            let solved = shared.search_scheduled(&schedule, &points, &config, range, threads)?;
+            let done: Vec<PointBoundaries> = solved;
             let b = Boundaries::build(spec, range, done);
             let text = b.to_json();
             (SweepOutput::Boundaries(b), text, BOUNDARIES_FILE)

@@ -7,9 +7,10 @@
 //! between two indices of lower level gets the next level (9 speeds: ends 0, then 4, then 2 and
 //! 6, then the odd ones). A point whose larger axis level is L is searched in step 2L − 1 if its
 //! other axis level is lower, in step 2L if both are L (after the points of its row and column),
-//! step 0 for the grid's corners. Steps run one after the other, the points of one step in
-//! parallel; so a point's prediction depends only on earlier steps, which are complete before it
-//! starts, and the results do not depend on the thread count or on interruptions.
+//! step 0 for the grid's corners. A point is searched once every point it may be predicted from
+//! has finished ([`Schedule::dependencies`], all of earlier steps; the executor starts the ready
+//! point of lowest step first), so its prediction does not depend on timing, and the results do
+//! not depend on the thread count or on interruptions.
 //!
 //! # Prediction
 //! A point is predicted along an axis whose level at the point is L (the other coordinate fixed),
@@ -177,9 +178,21 @@ impl Schedule {
         &self.levels
     }
 
-    /// The level of a point (its position in [`Self::levels`]).
+    /// The step of a point (its position in [`Self::levels`]).
     pub fn level(&self, point: usize) -> usize {
         self.level_of[point]
+    }
+
+    /// The points a point's prediction may use (every node of its lines, all of earlier steps):
+    /// it can be searched once these have finished.
+    pub fn dependencies(&self, point: usize) -> Vec<usize> {
+        let mut d: Vec<usize> = self.lines[point]
+            .iter()
+            .flat_map(|l| l.nodes.iter().map(|n| n.0))
+            .collect();
+        d.sort_unstable();
+        d.dedup();
+        d
     }
 
     /// The predictions for `point` (configuration order) from the finished points `solved`
@@ -294,5 +307,8 @@ mod tests {
         let at = |l: &Line| l.nodes.iter().map(|n| n.0).take(3).collect::<Vec<_>>();
         let lines: Vec<Vec<usize>> = s.lines[40].iter().map(at).collect();
         assert_eq!(lines, [vec![33, 47, 19], vec![39, 41, 38]]);
+        // It waits for every node of both lines (speeds 200–400 km/h at 120°, angles 45°, 60°,
+        // 90°, 105°, 135° at 325 km/h), nothing else.
+        assert_eq!(s.dependencies(40), [5, 19, 33, 35, 36, 38, 39, 41, 47, 61]);
     }
 }
