@@ -5,32 +5,33 @@
 //! # Order
 //! On each grid axis (speeds, angles) the two ends have level 0; the middle index of a span
 //! between two indices of lower level gets the next level (9 speeds: ends 0, then 4, then 2 and
-//! 6, then the odd ones). A point whose larger axis level is L is searched in step 2L − 1 if its
-//! other axis level is lower, in step 2L if both are L (after the points of its row and column),
-//! step 0 for the grid's corners. A point is searched once every point it may be predicted from
-//! has finished ([`Schedule::dependencies`], all of earlier steps; the executor starts the ready
-//! point of lowest step first), so its prediction does not depend on timing, and the results do
-//! not depend on the thread count or on interruptions.
+//! 6, then the odd ones). The critical speeds vary smoothly with the vehicle speed and sharply
+//! with the attack angle, so most points are predicted along speed: first the rows of the two end
+//! speeds, along angle (step = angle level; the four corners are step 0, searched from scratch),
+//! then every other speed along speed at its angle (step = largest angle level + speed level).
+//! A point is searched once every point it may be predicted from has finished
+//! ([`Schedule::dependencies`], all of earlier steps; the executor starts the ready point of
+//! lowest step first), so its prediction does not depend on timing, and the results do not depend
+//! on the thread count or on interruptions. (Predicting along both axes in alternating steps, with
+//! the middle speeds' rows also along angle, took as many runs on fig13: 27.0 against 26.9 per
+//! point.)
 //!
 //! # Prediction
-//! A point is predicted along an axis whose level at the point is L (the other coordinate fixed),
-//! by the Lagrange polynomial through indices of lower axis level that have a converged result
-//! for the criterion: the nearest on each side and the next nearest (a straight line when there
-//! is no third); those points belong to earlier steps. There is no extrapolation: without a
-//! result on both sides there is no prediction along that axis. With both axis levels L, along
-//! speed first, then along angle.
+//! Along its line (the other coordinate fixed), by the Lagrange polynomial through indices of
+//! lower axis level that have a converged result for the criterion: the nearest on each side and
+//! the next nearest (a straight line when there is no third); those points belong to earlier
+//! steps. There is no extrapolation: without a result on both sides there is no prediction.
 //!
 //! Interpolation is in the axis values (km/h, degrees) of the middles of the converged brackets
-//! (U_cr is their upper end, up to a tolerance above the crossing). A criterion gets no
-//! prediction if any stencil point has none (not reached, above derailment, exceeded at U_min,
-//! diverged).
+//! (U_cr is their upper end, up to a tolerance above the crossing); points where the criterion
+//! has no converged result (not reached, above derailment, exceeded at U_min, diverged) are
+//! skipped.
 //!
 //! # Probe distance
-//! The first probes lie δ on either side of the prediction. Where the prediction is quadratic on
-//! some axis, δ is half the difference between it and the straight-line prediction through the
-//! two nearest stencil indices of each axis (the classic error indicator of an interpolation:
-//! the difference to the next lower order); with straight lines only, a tenth of the range of the
-//! stencil values. δ is never below 0.45·tol, so that an exact prediction is bracketed within the
+//! The first probes lie δ on either side of the prediction. For a quadratic prediction δ is half
+//! the difference between it and the straight line through the two points either side (the
+//! classic error indicator of an interpolation: the difference to the next lower order); for a
+//! straight line, a tenth of the difference of its two values. δ is never below 0.45·tol, so that an exact prediction is bracketed within the
 //! tolerance by two runs; a wrong one costs a doubling of δ per probe until the crossing is
 //! bracketed. (A Newton step with the margin slope of the neighbours' final brackets was tried
 //! instead of the doubling: those 0.1 m/s brackets give too noisy a slope, and fig12a took 26.9
@@ -99,7 +100,7 @@ pub struct Schedule {
     levels: Vec<Vec<usize>>,
     /// Per point: its step (position in `levels`).
     level_of: Vec<usize>,
-    /// Per point: the lines to predict it along, in order of preference; empty at step 0.
+    /// Per point: the line to predict it along (none at step 0).
     lines: Vec<Vec<Line>>,
 }
 
@@ -122,31 +123,25 @@ impl Schedule {
                     nodes: near.into_iter().map(|j| (at(j), values[j])).collect(),
                 }
             };
+        let max_la = al.iter().copied().max().unwrap_or(0) as usize;
         for (si, &ls) in sl.iter().enumerate() {
             for (ai, &la) in al.iter().enumerate() {
                 let p = si * na + ai;
-                let level = ls.max(la);
-                // Axis level L on one axis only: step 2L − 1; on both: step 2L, after the
-                // points of step 2L − 1 in its row and column.
-                let step = match level {
-                    0 => 0,
-                    l if ls == la => 2 * l as usize,
-                    l => 2 * l as usize - 1,
+                // The end speeds first, along angle (step = angle level); then every other
+                // speed along speed at its angle (step = max angle level + speed level).
+                let step = if ls == 0 {
+                    la as usize
+                } else {
+                    max_la + ls as usize
                 };
                 if by_level.len() <= step {
                     by_level.resize(step + 1, Vec::new());
                 }
                 by_level[step].push(p);
-                if level == 0 {
-                    continue;
-                }
-                // Along speed (at this angle) through speeds of lower axis level, and/or along
-                // angle (at this speed) through angles of lower axis level.
-                if la < level || ls == la {
-                    lines[p].push(nodes(speeds_kmh, &sl, si, level, &|j| j * na + ai));
-                }
-                if ls < level || ls == la {
-                    lines[p].push(nodes(angles_deg, &al, ai, level, &|j| si * na + j));
+                if ls > 0 {
+                    lines[p].push(nodes(speeds_kmh, &sl, si, ls, &|j| j * na + ai));
+                } else if la > 0 {
+                    lines[p].push(nodes(angles_deg, &al, ai, la, &|j| si * na + j));
                 }
             }
         }
@@ -280,7 +275,11 @@ mod tests {
             "every point scheduled once"
         );
         assert_eq!(s.levels()[0], [0, 6, 56, 62], "the four corners first");
-        assert_eq!(s.levels().len(), 7, "corners, then two steps per level");
+        assert_eq!(
+            s.levels().len(),
+            7,
+            "end-speed rows in 4 steps, then 3 speed levels"
+        );
         for (p, lines) in s.lines.iter().enumerate() {
             assert_eq!(lines.is_empty(), s.level(p) == 0);
             for line in lines {
@@ -303,12 +302,15 @@ mod tests {
         // 225 km/h at 45° (speed level 3, angle level 0): along speed, 200 and 250 km/h first.
         let first: Vec<usize> = s.lines[7][0].nodes.iter().map(|n| n.0).collect();
         assert_eq!(&first[..3], [0, 14, 28]);
-        // 325 km/h at 120° (both level 3): along speed at 120° first, then along angle.
-        let at = |l: &Line| l.nodes.iter().map(|n| n.0).take(3).collect::<Vec<_>>();
-        let lines: Vec<Vec<usize>> = s.lines[40].iter().map(at).collect();
-        assert_eq!(lines, [vec![33, 47, 19], vec![39, 41, 38]]);
-        // It waits for every node of both lines (speeds 200–400 km/h at 120°, angles 45°, 60°,
-        // 90°, 105°, 135° at 325 km/h), nothing else.
-        assert_eq!(s.dependencies(40), [5, 19, 33, 35, 36, 38, 39, 41, 47, 61]);
+        // 325 km/h at 120°: along speed at 120°, through 300, 350 and 250 km/h; it waits for
+        // the five points of speed level < 3 at 120° (step ≤ 5), nothing else.
+        let first: Vec<usize> = s.lines[40][0].nodes.iter().map(|n| n.0).take(3).collect();
+        assert_eq!(first, [33, 47, 19]);
+        assert_eq!(s.dependencies(40), [5, 19, 33, 47, 61]);
+        // 200 km/h at 60° (end speed, angle level 2): along angle at 200 km/h.
+        let first: Vec<usize> = s.lines[1][0].nodes.iter().map(|n| n.0).take(3).collect();
+        assert_eq!(first, [0, 3, 6]);
+        assert_eq!(s.level(1), 2);
+        assert_eq!(s.level(40), 3 + 3);
     }
 }

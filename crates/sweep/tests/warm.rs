@@ -82,7 +82,7 @@ fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
     // near its best here (≈ 2 runs per cluster of criteria); the gain is at the points of the
     // last steps (predicted from neighbours one grid step away). The real model's margins are
     // rougher and the gain larger: fig12a went from 34.0 to 24.6 runs per point.
-    assert_eq!((cold_runs, warm_runs), (1426, 1333));
+    assert_eq!((cold_runs, warm_runs), (1426, 1338));
 }
 
 #[test]
