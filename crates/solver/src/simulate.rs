@@ -188,8 +188,6 @@ pub struct Prelude {
     model: Model,
     options: Options,
     run: Run,
-    /// Wall-clock time spent building the prelude, s.
-    pub wall_s: f64,
 }
 
 impl Prelude {
@@ -199,14 +197,12 @@ impl Prelude {
         scenario: &Scenario,
         options: &Options,
     ) -> Result<Prelude, InputError> {
-        let clock = Instant::now();
         let mut run = Run::start(model, scenario, options)?;
         run.advance(options, true);
         Ok(Prelude {
             model: model.clone(),
             options: options.clone(),
             run,
-            wall_s: clock.elapsed().as_secs_f64(),
         })
     }
 

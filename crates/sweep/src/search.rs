@@ -419,11 +419,6 @@ impl PointSearch {
         s
     }
 
-    /// The warm-start predictions (configuration order; empty: a cold search).
-    pub fn hints(&self) -> &[Option<Hint>] {
-        &self.hints
-    }
-
     /// The configuration.
     pub fn config(&self) -> &SearchConfig {
         &self.config

@@ -54,11 +54,16 @@ fn record(margins: &[(&str, f64)]) -> RunRecord {
     RunRecord { outcome, criteria }
 }
 
-fn run(cfg: SearchConfig, fns: &[(&'static str, Margin)]) -> PointSearch {
-    PointSearch::new(cfg).run_with(|u| {
+/// Step `search` to the end on the margin functions `fns`.
+fn drive(search: PointSearch, fns: &[(&'static str, Margin)]) -> PointSearch {
+    search.run_with(|u| {
         let m: Vec<(&str, f64)> = fns.iter().map(|(k, f)| (*k, f(u))).collect();
         record(&m)
     })
+}
+
+fn run(cfg: SearchConfig, fns: &[(&'static str, Margin)]) -> PointSearch {
+    drive(PointSearch::new(cfg), fns)
 }
 
 fn step(root: f64) -> Margin {
@@ -461,10 +466,7 @@ fn run_hinted(
     hints: Vec<Option<xwind_sweep::Hint>>,
     fns: &[(&'static str, Margin)],
 ) -> PointSearch {
-    PointSearch::with_hints(cfg, hints).run_with(|u| {
-        let m: Vec<(&str, f64)> = fns.iter().map(|(k, f)| (*k, f(u))).collect();
-        record(&m)
-    })
+    drive(PointSearch::with_hints(cfg, hints), fns)
 }
 
 fn hint(wind_ms: f64, step_ms: f64) -> Option<xwind_sweep::Hint> {
