@@ -83,6 +83,8 @@ pub struct Aero {
     d_ref: f64,
     x_ref: f64,
     car_length: f64,
+    /// Height of the centre of mass above the top of rail, m.
+    cog_height: f64,
 }
 
 impl Aero {
@@ -104,6 +106,7 @@ impl Aero {
             d_ref: cog_height_m - p.moment_reference_height_m,
             x_ref: p.moment_reference_x_m,
             car_length: car_length_m,
+            cog_height: cog_height_m,
         }
     }
 
@@ -152,6 +155,19 @@ impl Aero {
             my: q * h * cmy - self.x_ref * fz,
             mz: q * h * cmz + self.x_ref * fy,
         }
+    }
+
+    /// Steady aerodynamic roll moment about the leeward rail, N·m: the overturning moment of the
+    /// wind on the car body, with the lift acting about the leeward wheel–rail contact at
+    /// `half_contact_spacing_m` from the track centre (positive: toward leeward, for either wind side).
+    ///
+    /// NOTE: about the track centre at the top of rail, M_x = M_x,G + h_G·F_y (z down: a side force
+    /// h_G above the point rolls toward +y); about the leeward contact, the lift adds −b·F_z. For the
+    /// EN 14067-6 normalisation this is q·A·H·(C_mx + (b/H)·C_z), the "lee-rail" moment coefficient.
+    pub fn lee_rail_moment(&self, wind: RelativeWind, half_contact_spacing_m: f64) -> f64 {
+        let l = self.steady_loads(wind);
+        let side = if wind.beta < 0.0 { -1.0 } else { 1.0 };
+        side * (l.mx + self.cog_height * l.fy) - half_contact_spacing_m * l.fz
     }
 
     /// Ramp factor ζ/L0 of Eq. 26 at time `t` for wind entry at `t_entry` and speed `v` (m/s).
@@ -232,6 +248,27 @@ mod tests {
         let l = a.steady_loads(relative_wind(83.3, 25.0, std::f64::consts::FRAC_PI_2));
         assert!(l.fy > 1e4);
         assert!(l.mx.abs() < 1e-9 * l.fy, "roll moment {}", l.mx);
+    }
+
+    #[test]
+    fn lee_rail_moment_is_the_tables_lee_rail_coefficient() {
+        // The estimate's own derived column CMx_lee = C_mx + 0.25·C_z (b/d0 = 0.75/3, EN 14067-6):
+        // at β = 40° (a table row) M = ½ρ·V_res²·A0·d0·CMx_lee, from either side and from any
+        // height of the centre of mass (the moment does not depend on the body's reference point).
+        let v = 83.333;
+        let alpha = 90f64.to_radians();
+        let u = v * 40f64.to_radians().tan();
+        let w = relative_wind(v, u, alpha);
+        assert!((w.beta - 40f64.to_radians()).abs() < 1e-12);
+        let expected = 0.5 * 1.225 * w.speed_squared * 10.0 * 3.0 * 2.980;
+        for h_g in [1.52, 2.1] {
+            let a = Aero::new(&defaults::ice2_estimate(), h_g, 25.0);
+            for w in [w, relative_wind(v, u, 270f64.to_radians())] {
+                let m = a.lee_rail_moment(w, 0.75);
+                // The table's derived column is rounded to 3 decimals.
+                assert!((m / expected - 1.0).abs() < 1e-3, "{m} vs {expected}");
+            }
+        }
     }
 
     #[test]

@@ -26,4 +26,4 @@ pub mod simulate;
 pub mod system;
 pub mod track;
 pub mod vehicle;
-pub use simulate::{preflight, simulate, simulate_from, Prelude};
+pub use simulate::{preflight, simulate, simulate_from, Prelude, SteadyOverturning};

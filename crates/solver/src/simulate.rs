@@ -76,6 +76,40 @@ pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem,
     ))
 }
 
+/// The steady aerodynamic overturning moment of a model's car body about the leeward rail
+/// ([`Aero::lee_rail_moment`], Eqs. 26–33 without the ramp), as a function of the scenario's
+/// speeds. Sweeps interpolate it, instead of the wind speed, between grid points (see
+/// `xwind_sweep::warm`).
+#[derive(Debug, Clone)]
+pub struct SteadyOverturning {
+    aero: Aero,
+    half_contact_spacing_m: f64,
+}
+
+impl SteadyOverturning {
+    /// For the model's coefficients, car body and wheelset geometry (the leeward contact at the
+    /// nominal rolling circle).
+    pub fn new(model: &Model) -> SteadyOverturning {
+        let v = &model.vehicle;
+        SteadyOverturning {
+            aero: Aero::new(&model.aero, v.carbody.cog_height_m, v.layout.car_length_m),
+            half_contact_spacing_m: v.wheelset_geometry.half_back_to_back_m
+                + v.wheelset_geometry.rolling_circle_from_back_m,
+        }
+    }
+
+    /// Moment, N·m, at vehicle speed `vehicle_speed_kmh`, wind `wind_ms` (m/s) and attack angle
+    /// `attack_angle_deg`.
+    pub fn moment(&self, vehicle_speed_kmh: f64, wind_ms: f64, attack_angle_deg: f64) -> f64 {
+        let wind = relative_wind(
+            vehicle_speed_kmh / 3.6,
+            wind_ms,
+            attack_angle_deg.to_radians(),
+        );
+        self.aero.lee_rail_moment(wind, self.half_contact_spacing_m)
+    }
+}
+
 /// Largest stable time step of Zhai's method for this system, s (undamped ω·Δt < 2 with a 20 %
 /// margin; series dampers Δt < τ).
 pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> f64 {

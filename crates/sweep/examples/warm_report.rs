@@ -1,13 +1,20 @@
 //! How well the warm start predicted each point of a finished sweep: for every point of level
 //! ≥ 1, the predicted U_cr and probe step per criterion beside the result, and the runs.
-//! `cargo run --release --example warm_report -- results/fig13 [point]`
+//! `cargo run --release --example warm_report -- results/fig13 [point|-] [u]` (`u`: interpolate the
+//! critical speeds themselves instead of the default model's overturning moment).
 use xwind_sweep::warm::Schedule;
 use xwind_sweep::{Boundaries, SearchConfig};
 
 fn main() {
     let mut args = std::env::args().skip(1);
     let dir = std::path::PathBuf::from(args.next().expect("results folder"));
-    let only: Option<usize> = args.next().map(|a| a.parse().expect("point index"));
+    let only: Option<usize> = args
+        .next()
+        .filter(|a| a != "-")
+        .map(|a| a.parse().expect("point index"));
+    let plain = args.next().is_some_and(|a| a == "u");
+    let overturning = xwind_solver::SteadyOverturning::new(&xwind_solver::Model::default_model());
+    let index: Option<&dyn xwind_sweep::warm::LoadIndex> = (!plain).then_some(&overturning);
     let b = Boundaries::read(&dir.join("boundaries.json")).expect("boundaries.json");
     let g = &b.grid;
     let schedule = Schedule::new(&g.vehicle_speed_kmh, &g.attack_angle_deg);
@@ -27,7 +34,7 @@ fn main() {
         let level = schedule.level(p.index);
         per_level[level].0 += 1;
         per_level[level].1 += b.points[p.index].runs;
-        let hints = schedule.hints(p, &cfg, &solved);
+        let hints = schedule.hints(p, &cfg, &solved, index);
         let show = only.is_none_or(|i| i == p.index);
         if show {
             println!(

@@ -258,7 +258,10 @@ impl Shared<'_> {
                     if let Some(first) = b.ready.pop_first() {
                         b.running += 1;
                         let p = first.1;
-                        break (p, schedule.hints(&points[p], config, &b.solved));
+                        break (
+                            p,
+                            schedule.hints(&points[p], config, &b.solved, self.sim.load_index()),
+                        );
                     }
                     b = wake.wait(b).unwrap_or_else(|e| e.into_inner());
                 }

@@ -6,11 +6,12 @@
 
 use std::sync::{Arc, Mutex};
 
-use xwind_solver::{InputError, Model, Options, Outcome, Prelude, Scenario};
+use xwind_solver::{InputError, Model, Options, Outcome, Prelude, Scenario, SteadyOverturning};
 
 use crate::grid::GridPoint;
 use crate::record::RunRecord;
 use crate::spec::SimulationSection;
+use crate::warm::LoadIndex;
 
 /// Runs one simulation. Implementations must be deterministic (same point and wind → same
 /// record) for resume and thread-count independence to hold.
@@ -18,6 +19,12 @@ pub trait Simulator: Sync {
     /// Simulate `point` at wind `wind_ms` (m/s). An `Err` (invalid input, e.g. a time step beyond
     /// the stability limit) stops the sweep; derailment and divergence are records, not errors.
     fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError>;
+
+    /// A steady wind-load index of the model for warm-start predictions ([`crate::warm`]);
+    /// None: predictions interpolate the critical wind speeds themselves.
+    fn load_index(&self) -> Option<&dyn LoadIndex> {
+        None
+    }
 }
 
 /// Signature of `xwind_solver::simulate`.
@@ -42,6 +49,8 @@ pub struct SolverSimulator {
     /// `simulate`; bit-identical results, and each run saves the static solve and the first
     /// 0.2 s (about 13 % of a full 3.2 s run).
     pub share_prelude: bool,
+    /// The steady overturning moment of the model's car body: the load index of the warm start.
+    pub overturning: SteadyOverturning,
     /// Recently built preludes, by grid point index (at most [`PRELUDES_KEPT`]).
     preludes: Arc<Mutex<Kept>>,
 }
@@ -64,6 +73,7 @@ impl SolverSimulator {
             ..Options::default()
         };
         SolverSimulator {
+            overturning: SteadyOverturning::new(&model),
             model,
             options,
             simulation,
@@ -125,5 +135,9 @@ impl Simulator for SolverSimulator {
             (self.simulate)(&self.model, &scenario, &self.options)?
         };
         Ok(RunRecord::from_outcome(&outcome))
+    }
+
+    fn load_index(&self) -> Option<&dyn LoadIndex> {
+        Some(&self.overturning)
     }
 }

@@ -243,6 +243,15 @@ pub struct SyntheticSimulator {
     pub runs: Arc<AtomicUsize>,
     /// Set `cancel` once this many runs have been made (to test interruption).
     pub cancel_after: Option<(usize, Arc<std::sync::atomic::AtomicBool>)>,
+    /// Offer the synthetic roll load as the warm start's load index (as the solver adapter
+    /// offers the steady overturning moment).
+    pub load_index: bool,
+}
+
+impl crate::warm::LoadIndex for SyntheticPhysics {
+    fn load(&self, speed_kmh: f64, angle_deg: f64, wind_ms: f64) -> f64 {
+        self.loads(speed_kmh, angle_deg, wind_ms).0
+    }
 }
 
 impl SyntheticSimulator {
@@ -268,5 +277,10 @@ impl Simulator for SyntheticSimulator {
         Ok(self
             .physics
             .record(point.vehicle_speed_kmh, point.attack_angle_deg, wind_ms))
+    }
+
+    fn load_index(&self) -> Option<&dyn crate::warm::LoadIndex> {
+        self.load_index
+            .then_some(&self.physics as &dyn crate::warm::LoadIndex)
     }
 }

@@ -27,11 +27,25 @@
 //! has no converged result (not reached, above derailment, exceeded at U_min, diverged) are
 //! skipped.
 //!
+//! # Load index
+//! What is interpolated is not the critical wind speed itself but a steady wind-load index at it
+//! ([`LoadIndex`]; for the solver, the aerodynamic overturning moment about the leeward rail,
+//! `xwind_solver::SteadyOverturning`, Eqs. 26–33): the index of each node at its critical speed is
+//! interpolated to the point and inverted there for the wind speed. A criterion is reached at
+//! roughly the same load wherever it is reached, while the wind speed that produces that load
+//! changes sharply with the attack angle (through V_res² and β). On the fig13 results of the
+//! plain method, the median error of the predictions fell from 12.6 to 0.07 m/s across 45° of
+//! angle (end-speed rows, first step), from 1.2 / 0.36 to 0.04 / 0.03 m/s at the next two
+//! steps, and from 1.0 / 0.24 / 0.07 to 0.20 / 0.08 / 0.05 m/s along speed (100, 50, 25 km/h).
+//! Where the index does not increase with the wind over the search range at the point, the
+//! critical speeds are interpolated directly (synthetic simulators offer no index by default).
+//!
 //! # Probe distance
 //! The first probes lie δ on either side of the prediction. For a quadratic prediction δ is half
 //! the difference between it and the straight line through the two points either side (the
 //! classic error indicator of an interpolation: the difference to the next lower order); for a
-//! straight line, a tenth of the difference of its two values. δ is never below 0.45·tol, so that an exact prediction is bracketed within the
+//! straight line, a tenth of the difference of its two values (both as wind speeds at the point:
+//! with a load index, the nodes' loads inverted there). δ is never below 0.45·tol, so that an exact prediction is bracketed within the
 //! tolerance by two runs; a wrong one costs a doubling of δ per probe until the crossing is
 //! bracketed. (A Newton step with the margin slope of the neighbours' final brackets was tried
 //! instead of the doubling: those 0.1 m/s brackets give too noisy a slope, and fig12a took 26.9
@@ -102,6 +116,75 @@ pub struct Schedule {
     level_of: Vec<usize>,
     /// Per point: the line to predict it along (none at step 0).
     lines: Vec<Vec<Line>>,
+    /// Per point: (V_T km/h, α_w deg).
+    coords: Vec<(f64, f64)>,
+}
+
+/// A steady wind-load index at a grid point: a function of the wind speed that the critical
+/// condition of a criterion depends on far more smoothly across the grid than the critical wind
+/// speed does (e.g. the aerodynamic overturning moment). It must increase with the wind speed at
+/// the point over the search range for predictions to use it.
+pub trait LoadIndex: Sync {
+    /// The index at vehicle speed `speed_kmh`, attack angle `angle_deg` and wind `wind_ms`.
+    fn load(&self, speed_kmh: f64, angle_deg: f64, wind_ms: f64) -> f64;
+}
+
+impl LoadIndex for xwind_solver::SteadyOverturning {
+    fn load(&self, speed_kmh: f64, angle_deg: f64, wind_ms: f64) -> f64 {
+        self.moment(speed_kmh, wind_ms, angle_deg)
+    }
+}
+
+/// Samples of the index over the search range when checking that it increases at a point.
+const MONOTONE_SAMPLES: usize = 64;
+
+/// The wind speeds of a load index at one point: its inverse over [lo, hi], where it increases.
+struct Inverse<'a> {
+    index: &'a dyn LoadIndex,
+    at: (f64, f64),
+    range: (f64, f64),
+    values: (f64, f64),
+}
+
+impl<'a> Inverse<'a> {
+    /// None when the index does not increase strictly over [lo, hi] at `at` (or is not finite).
+    fn new(index: &'a dyn LoadIndex, at: (f64, f64), lo: f64, hi: f64) -> Option<Self> {
+        let f = |u: f64| index.load(at.0, at.1, u);
+        let mut prev = f(lo);
+        if !prev.is_finite() {
+            return None;
+        }
+        for i in 1..=MONOTONE_SAMPLES {
+            let v = f(lo + (hi - lo) * i as f64 / MONOTONE_SAMPLES as f64);
+            if !(v.is_finite() && v > prev) {
+                return None;
+            }
+            prev = v;
+        }
+        Some(Inverse {
+            index,
+            at,
+            range: (lo, hi),
+            values: (f(lo), prev),
+        })
+    }
+
+    /// The wind speed with index `load`, by bisection; None outside the range's values.
+    fn wind(&self, load: f64) -> Option<f64> {
+        if !(load >= self.values.0 && load <= self.values.1) {
+            return None;
+        }
+        let (mut a, mut b) = self.range;
+        for _ in 0..60 {
+            let m = 0.5 * (a + b);
+            if self.index.load(self.at.0, self.at.1, m) < load {
+                a = m;
+            } else {
+                b = m;
+            }
+        }
+        Some(0.5 * (a + b))
+    }
 }
 
 impl Schedule {
@@ -146,6 +229,9 @@ impl Schedule {
             }
         }
         by_level.retain(|l| !l.is_empty());
+        let coords = (0..n)
+            .map(|p| (speeds_kmh[p / na], angles_deg[p % na]))
+            .collect();
         let mut level_of = vec![0; n];
         for (l, pts) in by_level.iter().enumerate() {
             for &p in pts {
@@ -156,6 +242,7 @@ impl Schedule {
             levels: by_level,
             level_of,
             lines,
+            coords,
         }
     }
 
@@ -165,6 +252,7 @@ impl Schedule {
             levels: vec![(0..points).collect()],
             level_of: vec![0; points],
             lines: vec![Vec::new(); points],
+            coords: vec![(f64::NAN, f64::NAN); points],
         }
     }
 
@@ -191,14 +279,26 @@ impl Schedule {
     }
 
     /// The predictions for `point` (configuration order) from the finished points `solved`
-    /// (indexed by point; every point of a lower level must be there).
+    /// (indexed by point; every point of a lower level must be there). With a load index that
+    /// increases with the wind at the point, the index at the neighbours' critical speeds is
+    /// interpolated and inverted at the point (module docs); otherwise the critical speeds
+    /// themselves.
     pub fn hints(
         &self,
         point: &GridPoint,
         config: &SearchConfig,
         solved: &[Option<PointBoundaries>],
+        index: Option<&dyn LoadIndex>,
     ) -> Vec<Option<Hint>> {
         let lines = &self.lines[point.index];
+        let inverse = index.and_then(|ix| {
+            Inverse::new(
+                ix,
+                (point.vehicle_speed_kmh, point.attack_angle_deg),
+                config.u_min_ms,
+                config.u_max_ms,
+            )
+        });
         // The middle of a converged bracket: U_cr (its upper end) is up to a tolerance above
         // the crossing, the middle is the unbiased estimate.
         let converged = |p: usize, key: &str| {
@@ -206,6 +306,7 @@ impl Schedule {
             let (lo, hi) = (cs.lo_ms?, cs.hi_ms?);
             (cs.status == SearchStatus::Converged).then_some(0.5 * (lo + hi))
         };
+        // (point, axis coordinate, value to interpolate) → the interpolated value.
         let predict = |x: f64, nodes: &[(usize, f64, f64)]| -> f64 {
             let at: Vec<(usize, f64)> = nodes.iter().map(|&(p, xp, _)| (p, xp)).collect();
             lagrange(x, &at)
@@ -213,6 +314,17 @@ impl Schedule {
                 .zip(nodes)
                 .map(|(&(_, w), &(_, _, u))| w * u)
                 .sum()
+        };
+        // Prediction and probe distance from nodes carrying the values to interpolate, mapped
+        // back to a wind speed by `wind`.
+        let from = |x: f64, nodes: &[(usize, f64, f64)], wind: &dyn Fn(f64) -> Option<f64>| {
+            let u = wind(predict(x, nodes))?;
+            let step = if nodes.len() == 3 {
+                STEP_PER_ORDER_DIFFERENCE * (u - wind(predict(x, &nodes[..2]))?).abs()
+            } else {
+                STEP_PER_SPREAD * (wind(nodes[0].2)? - wind(nodes[1].2)?).abs()
+            };
+            Some((u, step))
         };
         // Along a line: the (up to) three nearest nodes with a converged result.
         let hint = |line: &Line, key: &str| -> Option<Hint> {
@@ -228,13 +340,17 @@ impl Schedule {
             let third = (0..available.len()).find(|&i| i != below && i != above);
             let mut nodes = vec![available[below.min(above)], available[below.max(above)]];
             nodes.extend(third.map(|i| available[i]));
-            let wind = predict(line.x, &nodes);
-            let step = if nodes.len() == 3 {
-                STEP_PER_ORDER_DIFFERENCE * (wind - predict(line.x, &nodes[..2])).abs()
-            } else {
-                let (a, b) = (nodes[0].2, nodes[1].2);
-                STEP_PER_SPREAD * (a - b).abs()
-            };
+            let by_load = inverse.as_ref().and_then(|inv| {
+                let loads: Vec<(usize, f64, f64)> = nodes
+                    .iter()
+                    .map(|&(p, xp, u)| {
+                        let (v, a) = self.coords[p];
+                        (p, xp, inv.index.load(v, a, u))
+                    })
+                    .collect();
+                from(line.x, &loads, &|l| inv.wind(l))
+            });
+            let (wind, step) = by_load.or_else(|| from(line.x, &nodes, &Some))?;
             (wind.is_finite() && wind > 0.0).then_some(Hint {
                 wind_ms: wind,
                 step_ms: step.max(MIN_STEP_PER_TOL * config.tolerance_ms),
@@ -251,6 +367,47 @@ impl Schedule {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    struct Index(fn(f64, f64, f64) -> f64);
+    impl LoadIndex for Index {
+        fn load(&self, v: f64, a: f64, u: f64) -> f64 {
+            (self.0)(v, a, u)
+        }
+    }
+
+    #[test]
+    fn a_load_index_is_inverted_where_it_increases_and_refused_elsewhere() {
+        // V_res²-like index: inverted to 1e-9 m/s; values outside the range have no wind.
+        let sq = Index(|v, _, u| (v / 3.6 + 0.3 * u).powi(2) + u * u);
+        let inv = Inverse::new(&sq, (300.0, 90.0), 0.0, 60.0).expect("increasing");
+        for u in [0.0, 0.1, 17.3, 42.0, 60.0] {
+            let w = inv.wind(sq.load(300.0, 90.0, u)).unwrap();
+            assert!((w - u).abs() < 1e-9, "{w} vs {u}");
+        }
+        assert!(inv.wind(sq.load(300.0, 90.0, 60.5)).is_none());
+        assert!(inv.wind(-1.0).is_none() && inv.wind(f64::NAN).is_none());
+        // Not increasing somewhere in the range, or not finite: no inverse (plain predictions).
+        let wavy = Index(|_, _, u| u + 8.0 * (u / 4.0).sin());
+        assert!(Inverse::new(&wavy, (300.0, 90.0), 0.0, 60.0).is_none());
+        let flat = Index(|_, _, u| u.min(30.0));
+        assert!(Inverse::new(&flat, (300.0, 90.0), 0.0, 60.0).is_none());
+        let nan = Index(|_, _, u| if u > 50.0 { f64::NAN } else { u });
+        assert!(Inverse::new(&nan, (300.0, 90.0), 0.0, 60.0).is_none());
+    }
+
+    #[test]
+    fn the_models_overturning_moment_increases_with_the_wind_over_the_paper_grid() {
+        // The solver's load index must be usable at every point of the paper's maps.
+        let m = xwind_solver::SteadyOverturning::new(&xwind_solver::Model::default_model());
+        for v in [200.0, 300.0, 400.0] {
+            for a in [45.0, 90.0, 135.0] {
+                assert!(
+                    Inverse::new(&m, (v, a), 0.0, 60.0).is_some(),
+                    "{v} km/h, {a}°"
+                );
+            }
+        }
+    }
 
     #[test]
     fn nine_values_bisect_in_four_levels() {

@@ -23,17 +23,27 @@ fn spec(warm: bool) -> SweepSpec {
 }
 
 fn run(warm: bool, jobs: usize) -> (SweepReport, String, usize) {
-    let dir = scratch(if warm { "warm" } else { "cold" });
-    let sim = SyntheticSimulator::default();
+    run_with(warm, false, jobs)
+}
+
+fn run_with(warm: bool, load_index: bool, jobs: usize) -> (SweepReport, String, usize) {
+    let dir = scratch(match (warm, load_index) {
+        (false, _) => "cold",
+        (true, false) => "warm",
+        (true, true) => "warm-load",
+    });
+    let sim = SyntheticSimulator {
+        load_index,
+        ..SyntheticSimulator::default()
+    };
     let report = run_sweep(&spec(warm), &sim, &options(&dir, jobs), &NoObserver).unwrap();
     let text = read(&dir, "boundaries.json");
     (report, text, sim.run_count())
 }
 
-#[test]
-fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
-    let (cold, _, cold_runs) = run(false, 2);
-    let (warm, _, warm_runs) = run(true, 2);
+/// Same statuses as the cold search and every converged U_cr within the tolerance above the true
+/// crossing.
+fn assert_same_boundaries(cold: &SweepReport, warm: &SweepReport) {
     let phys = SyntheticPhysics::default();
     let (cb, wb) = (cold.boundaries().unwrap(), warm.boundaries().unwrap());
     assert_eq!(cb.points.len(), 63);
@@ -56,6 +66,14 @@ fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
             }
         }
     }
+}
+
+#[test]
+fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
+    let (cold, _, cold_runs) = run(false, 2);
+    let (warm, _, warm_runs) = run(true, 2);
+    assert_same_boundaries(&cold, &warm);
+    let (cb, wb) = (cold.boundaries().unwrap(), warm.boundaries().unwrap());
     let schedule = xwind_sweep::warm::Schedule::new(
         &spec(true).grid.vehicle_speed_kmh,
         &spec(true).grid.attack_angle_deg,
@@ -83,6 +101,35 @@ fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
     // last steps (predicted from neighbours one grid step away). The real model's margins are
     // rougher and the gain larger: fig12a went from 34.0 to 24.6 runs per point.
     assert_eq!((cold_runs, warm_runs), (1426, 1338));
+}
+
+#[test]
+fn a_load_index_makes_predictions_across_angles_nearly_exact() {
+    // The synthetic criteria are functions of the roll and side loads, so interpolating the roll
+    // load at the neighbours' crossings (instead of U_cr) predicts them far better, most of all
+    // across 45° of attack angle (the steps of the end-speed rows).
+    let (cold, _, _) = run(false, 2);
+    let (warm, _, warm_runs) = run_with(true, false, 2);
+    let (loaded, _, load_runs) = run_with(true, true, 2);
+    assert_same_boundaries(&cold, &loaded);
+    let schedule = xwind_sweep::warm::Schedule::new(
+        &spec(true).grid.vehicle_speed_kmh,
+        &spec(true).grid.attack_angle_deg,
+    );
+    let (wb, lb) = (warm.boundaries().unwrap(), loaded.boundaries().unwrap());
+    for (l, pts) in schedule.levels().iter().enumerate() {
+        let mean = |b: &xwind_sweep::Boundaries| {
+            pts.iter().map(|&p| b.points[p].runs).sum::<usize>() as f64 / pts.len() as f64
+        };
+        println!(
+            "level {l}: runs per point warm {:.1}, with the load index {:.1}",
+            mean(wb),
+            mean(lb)
+        );
+    }
+    println!("warm {warm_runs} runs, with the load index {load_runs}");
+    // Pinned (deterministic): 21.2 → 15.3 runs per point.
+    assert_eq!((warm_runs, load_runs), (1338, 962));
 }
 
 #[test]
