@@ -677,10 +677,23 @@ impl ContactGeometry {
             if zhi <= zlo {
                 continue;
             }
-            // Always refined: a point far from the rail in the vertical can be close in the
-            // normal direction on a steep flank. A competing basin is tracked as well.
+            // NOTE: a point without a minimum near it (Newton finds no convex valley: a flange
+            // standing off the rail, its trace line over the rail's gauge side) that is more than
+            // SETTLE_GAP = 1 mm from the rail, vertically and in the normal-scaled measure of the
+            // scan, is kept where it is, re-evaluated: before it could close that gap the relative
+            // pose moves by more than the rescan thresholds of the caller (0.1 mm, 0.2 mrad), and
+            // the next scan looks at the whole zone again. Refining it cost ~12 gap evaluations
+            // per step and found no contact. Nearer points are always refined: a point far from
+            // the rail in the vertical can be close in the normal direction on a steep flank. A
+            // competing basin is tracked as well.
+            let far = |x: f64| {
+                let (g, t, yl) = self.gap_at(&c, x);
+                let q = self.point(&c, p.zone, x, g, t, yl);
+                (g > SETTLE_GAP && g * q.cos_delta > SETTLE_GAP).then_some(q)
+            };
             let follow = |x: f64| {
                 self.newton_step(&c, p.zone, x, zlo, zhi, lo, hi)
+                    .or_else(|| far(x.clamp(zlo, zhi)))
                     .or_else(|| self.settle(&c, p.zone, x, TRACK_BRACKET, zlo, zhi, lo, hi))
             };
             let main = follow(p.wheel_y);
