@@ -358,6 +358,14 @@ impl ContactGeometry {
         (g * cos_delta, g)
     }
 
+    /// cos δ of the rail surface at rail coordinate `yl`, from the scan's table.
+    #[inline]
+    fn rail_cos_fast(&self, yl: f64) -> f64 {
+        let (y0, inv, t) = &self.rail_fast;
+        let i = ((yl - y0) * inv).clamp(0.0, (t.len() - 1) as f64) as usize;
+        t[i][1]
+    }
+
     /// Scan each zone and settle its lowest sample: each zone's interior global minimum. With
     /// `step` equal to `scan_step` the precomputed samples are used; any other step (a fine
     /// reference) samples the exact gap.
@@ -543,7 +551,16 @@ impl ContactGeometry {
         } else {
             None
         };
-        if bracket.is_none() && hi_b > lo_b {
+        // NOTE: when all three samples are more than SETTLE_GAP from the rail, vertically and in
+        // the normal-scaled measure of the scan, the subdivision is skipped: no hidden valley
+        // between samples 2 mm apart can reach the rail (the normal distance along a profile
+        // curves at most by ~1/(10 mm), a dip of ~0.05 mm between samples), and the zone carries
+        // no force. It searched such far zones (a flange standing off the rail) in ~60 % of all
+        // settles of a crosswind run and almost never found a bracket there.
+        let far = |p: &(f64, f64, Trace, f64)| {
+            p.0 > SETTLE_GAP && p.0 * self.rail_cos_fast(p.3) > SETTLE_GAP
+        };
+        if bracket.is_none() && hi_b > lo_b && !(far(&pa) && far(&pm) && far(&pb)) {
             const SUB: usize = 8;
             let h = (hi_b - lo_b) / SUB as f64;
             let mut prev = (lo_b, pa);
@@ -803,6 +820,69 @@ mod tests_support {
 mod tests {
     use super::tests_support::lma;
     use super::*;
+
+    #[test]
+    fn tracking_between_scans_finds_the_loaded_points_of_a_scan() {
+        // From poses over the tread and toward the flange, a small move (below the rescan
+        // thresholds of `WheelRail::evaluate`): every point a fresh scan finds in contact
+        // (gap < 0) is found by tracking at the same gap, and tracking reports no contact the scan
+        // does not. Zones standing off the rail may be kept where they were (not refined).
+        let g = lma();
+        let mut checked = [0usize; 2];
+        for i in 0..60 {
+            let f = i as f64;
+            let pose = WheelsetPose {
+                y: -0.009 + 0.0003 * f,
+                z: 2.0e-5 + 1.0e-6 * (f * 0.7).sin(),
+                roll: 0.004 * (f * 1.3).sin(),
+                yaw: 0.002 * (f * 0.9).cos(),
+            };
+            let rail = RailMotion {
+                y: 2e-4 * (f * 0.4).sin(),
+                z: 1e-4,
+                roll: 1e-3 * (f * 0.6).cos(),
+                ..RailMotion::default()
+            };
+            let mut first = [GapPoint::default(); MAX_POINTS];
+            let n0 = g.minima(&pose, &rail, &mut first);
+            let moved = WheelsetPose {
+                y: pose.y + 6e-5,
+                roll: pose.roll + 1e-4,
+                ..pose
+            };
+            let c = g.ctx(&moved, &rail);
+            let (mut scanned, mut tracked) = (
+                [GapPoint::default(); MAX_POINTS],
+                [GapPoint::default(); MAX_POINTS],
+            );
+            let ns = g.minima_at(&c, &mut scanned);
+            let nt = g.track_minima(&c, &first[..n0], &mut tracked);
+            for p in scanned[..ns].iter().filter(|p| p.gap < 0.0) {
+                let q = tracked[..nt].iter().find(|q| q.zone == p.zone);
+                let q = q.unwrap_or_else(|| panic!("pose {i}: zone {} not tracked", p.zone));
+                assert!(
+                    (q.gap - p.gap).abs() < 1e-9,
+                    "pose {i}: {} vs {}",
+                    q.gap,
+                    p.gap
+                );
+                checked[p.zone] += 1;
+            }
+            for q in tracked[..nt].iter().filter(|q| q.gap < 0.0) {
+                assert!(
+                    scanned[..ns]
+                        .iter()
+                        .any(|p| p.zone == q.zone && p.gap < 0.0),
+                    "pose {i}: tracked contact in zone {} the scan does not have",
+                    q.zone
+                );
+            }
+        }
+        assert!(
+            checked[0] >= 25 && checked[1] >= 1,
+            "contacts checked (tread, flange): {checked:?}"
+        );
+    }
 
     #[test]
     fn analytic_gap_slope_matches_finite_differences() {
