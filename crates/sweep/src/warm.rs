@@ -45,9 +45,9 @@
 //! the difference between it and the straight line through the two points either side (the
 //! classic error indicator of an interpolation: the difference to the next lower order); for a
 //! straight line, a tenth of the difference of its two values (both as wind speeds at the point:
-//! with a load index, the nodes' loads inverted there). δ is never below 0.45·tol, so that an exact prediction is bracketed within the
-//! tolerance by two runs; a wrong one costs a doubling of δ per probe until the crossing is
-//! bracketed. (A Newton step with the margin slope of the neighbours' final brackets was tried
+//! with a load index, the nodes' loads inverted there). δ is never below 0.45·tol, so that an
+//! exact prediction is bracketed within the tolerance by two runs; a wrong one costs a doubling
+//! of δ per probe until the crossing is bracketed. (A Newton step with the margin slope of the neighbours' final brackets was tried
 //! instead of the doubling: those 0.1 m/s brackets give too noisy a slope, and fig12a took 26.9
 //! instead of 24.6 runs per point.)
 
