@@ -1,6 +1,10 @@
 //! `xwind bench` (SPEC §9): real-time factor of the default 300 km/h, 90°, 20 m/s run on one thread,
 //! on the ballasted and the rigid track (fastest and median of `--repeat` runs), and the wall time
 //! and simulations per grid point of `sweeps/quick.json`, printed as one JSON object.
+//!
+//! Beside SPEC §9's keys, `ballasted_near_b_d` times the same run at 35 m/s, just below the
+//! derailment boundary (36.0 m/s there): windward wheels lift and land again, the contact is
+//! rescanned at most steps, and such runs are what a sweep spends much of its time on.
 
 use serde_json::json;
 use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
@@ -8,11 +12,21 @@ use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
 use crate::args::BenchArgs;
 use crate::BadInput;
 
-/// `repeat` runs on one track: the fastest run's real-time factor, the median, every wall time.
-fn one(kind: TrackKind, duration: f64, repeat: u32) -> anyhow::Result<serde_json::Value> {
+/// Wind of the near-boundary case, m/s (B_D = 36.0 m/s at 300 km/h, 90°: `results/paper/fig12a`).
+const NEAR_B_D_WIND_MS: f64 = 35.0;
+
+/// `repeat` runs on one track at wind `wind_ms`: the fastest run's real-time factor, the median,
+/// every wall time.
+fn one(
+    kind: TrackKind,
+    wind_ms: f64,
+    duration: f64,
+    repeat: u32,
+) -> anyhow::Result<serde_json::Value> {
     let model = Model::default_model().with_track(kind);
     let scenario = Scenario {
         duration_s: duration,
+        wind_speed_ms: wind_ms,
         ..Scenario::default()
     };
     let mut walls = Vec::new();
@@ -28,6 +42,7 @@ fn one(kind: TrackKind, duration: f64, repeat: u32) -> anyhow::Result<serde_json
     sorted.sort_by(f64::total_cmp);
     let rtf = |wall: f64| if wall > 0.0 { simulated / wall } else { 0.0 };
     Ok(json!({
+        "wind_speed_ms": wind_ms,
         "real_time_factor": rtf(sorted[0]),
         "real_time_factor_median": rtf(sorted[sorted.len() / 2]),
         "wall_s": sorted[0],
@@ -75,17 +90,25 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     if !(1..=50).contains(&a.repeat) {
         return Err(BadInput(format!("--repeat: must be in 1 … 50, got {}", a.repeat)).into());
     }
-    let ballasted = one(TrackKind::Ballasted, a.duration_s, a.repeat)?;
-    let rigid = one(TrackKind::Rigid, a.duration_s, a.repeat)?;
+    let wind = Scenario::default().wind_speed_ms;
+    let ballasted = one(TrackKind::Ballasted, wind, a.duration_s, a.repeat)?;
+    let rigid = one(TrackKind::Rigid, wind, a.duration_s, a.repeat)?;
+    let near = one(
+        TrackKind::Ballasted,
+        NEAR_B_D_WIND_MS,
+        a.duration_s,
+        a.repeat,
+    )?;
     let sweep = if a.no_sweep {
         serde_json::Value::Null
     } else {
         sweep()?
     };
     let v = json!({
-        "scenario": { "vehicle_speed_kmh": 300.0, "wind_speed_ms": 20.0, "attack_angle_deg": 90.0, "duration_s": a.duration_s, "dt_s": 1e-4 },
+        "scenario": { "vehicle_speed_kmh": 300.0, "wind_speed_ms": wind, "attack_angle_deg": 90.0, "duration_s": a.duration_s, "dt_s": 1e-4 },
         "ballasted": ballasted,
         "rigid": rigid,
+        "ballasted_near_b_d": near,
         "sweep": sweep,
     });
     println!("{}", serde_json::to_string(&v)?);

@@ -196,8 +196,13 @@ fn bench_reports_the_fastest_of_repeated_runs() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    for track in ["ballasted", "rigid"] {
+    for (track, wind) in [
+        ("ballasted", 20.0),
+        ("rigid", 20.0),
+        ("ballasted_near_b_d", 35.0),
+    ] {
         let b = &v[track];
+        assert_eq!(b["wind_speed_ms"].as_f64(), Some(wind), "{track}");
         let walls: Vec<f64> = b["wall_s_runs"]
             .as_array()
             .unwrap()
