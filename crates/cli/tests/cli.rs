@@ -21,32 +21,35 @@ fn tempdir(name: &str) -> PathBuf {
     d
 }
 
-#[test]
-fn simulate_json_prints_the_spec_object() {
-    let out = xwind()
-        .args([
-            "simulate",
-            "--speed-kmh",
-            "300",
-            "--wind-ms",
-            "20",
-            "--angle-deg",
-            "90",
-            "--track",
-            "rigid",
-            "--duration-s",
-            "0.3",
-            "--json",
-        ])
-        .output()
-        .unwrap();
+/// Run the binary, expect success, parse its stdout as one JSON object (returned with the text).
+fn json_of(args: &[&str]) -> (serde_json::Value, String) {
+    let out = xwind().args(args).output().unwrap();
     assert!(
         out.status.success(),
-        "{}",
+        "{args:?}: {}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let v: serde_json::Value =
-        serde_json::from_slice(&out.stdout).expect("one JSON object on stdout");
+    let text = String::from_utf8_lossy(&out.stdout).to_string();
+    let v = serde_json::from_str(&text).expect("one JSON object on stdout");
+    (v, text)
+}
+
+#[test]
+fn simulate_json_prints_the_spec_object() {
+    let (v, text) = json_of(&[
+        "simulate",
+        "--speed-kmh",
+        "300",
+        "--wind-ms",
+        "20",
+        "--angle-deg",
+        "90",
+        "--track",
+        "rigid",
+        "--duration-s",
+        "0.3",
+        "--json",
+    ]);
     for key in [
         "scenario",
         "static",
@@ -82,7 +85,7 @@ fn simulate_json_prints_the_spec_object() {
         assert!(v["peaks"][key].as_f64().is_some(), "{key}");
     }
     assert!(v["run"]["real_time_factor"].as_f64().unwrap() > 0.0);
-    assert!(!String::from_utf8_lossy(&out.stdout).contains("NaN"));
+    assert!(!text.contains("NaN"));
 }
 
 #[test]
@@ -179,23 +182,14 @@ fn bad_input_gives_one_line_and_exit_code_two() {
 
 #[test]
 fn bench_reports_the_fastest_of_repeated_runs() {
-    let out = xwind()
-        .args([
-            "bench",
-            "--no-sweep",
-            "--duration-s",
-            "0.05",
-            "--repeat",
-            "2",
-        ])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let (v, _) = json_of(&[
+        "bench",
+        "--no-sweep",
+        "--duration-s",
+        "0.05",
+        "--repeat",
+        "2",
+    ]);
     for (track, wind) in [
         ("ballasted", 20.0),
         ("rigid", 20.0),
