@@ -5,16 +5,22 @@
 //! # Order
 //! On each grid axis (speeds, angles) the two ends have level 0; the middle index of a span
 //! between two indices of lower level gets the next level (9 speeds: ends 0, then 4, then 2 and
-//! 6, then the odd ones). The critical speeds vary smoothly with the vehicle speed and sharply
-//! with the attack angle, so most points are predicted along speed: first the rows of the two end
-//! speeds, along angle (step = angle level; the four corners are step 0, searched from scratch),
-//! then every other speed along speed at its angle (step = largest angle level + speed level).
+//! 6, then the odd ones). The grid is searched row by row (a row: one vehicle speed), the rows in
+//! order of speed level (the two end speeds, the middle one, …), and in a row its two end angles
+//! first, then the others bisecting the angle spans: the step is the angle level plus the speed
+//! level times (largest angle level + 1); the four corners are step 0, searched from scratch. The
+//! ends of a row are predicted along speed from the rows of lower level; its other points along
+//! angle from the row's solved points, or, for a criterion not reached at an end of the row,
+//! along speed.
+//! Through the load index (below) the predictions along angle are the most accurate ones: on the
+//! fig13 results of a cold search, the mean |prediction − result| is 0.134 m/s with this order,
+//! 0.180 m/s with the previous one (rows of the end speeds along angle, every other point along
+//! speed), and fig13 took 1372 runs against 1507. That previous order was the better one while
+//! the critical speeds themselves were interpolated (they vary sharply with the angle).
 //! A point is searched once every point it may be predicted from has finished
 //! ([`Schedule::dependencies`], all of earlier steps; the executor starts the ready point of
 //! lowest step first), so its prediction does not depend on timing, and the results do not depend
-//! on the thread count or on interruptions. (Predicting along both axes in alternating steps, with
-//! the middle speeds' rows also along angle, took as many runs on fig13: 27.0 against 26.9 per
-//! point.)
+//! on the thread count or on interruptions.
 //!
 //! # Prediction
 //! Along its line (the other coordinate fixed), by the Lagrange polynomial through indices of
@@ -206,25 +212,25 @@ impl Schedule {
                     nodes: near.into_iter().map(|j| (at(j), values[j])).collect(),
                 }
             };
-        let max_la = al.iter().copied().max().unwrap_or(0) as usize;
+        let rows_per_level = al.iter().copied().max().unwrap_or(0) as usize + 1;
         for (si, &ls) in sl.iter().enumerate() {
             for (ai, &la) in al.iter().enumerate() {
                 let p = si * na + ai;
-                // The end speeds first, along angle (step = angle level); then every other
-                // speed along speed at its angle (step = max angle level + speed level).
-                let step = if ls == 0 {
-                    la as usize
-                } else {
-                    max_la + ls as usize
-                };
+                // Rows by speed level; in a row its two end angles first, then the others
+                // bisecting the angle spans (step = speed level · rows_per_level + angle level).
+                let step = ls as usize * rows_per_level + la as usize;
                 if by_level.len() <= step {
                     by_level.resize(step + 1, Vec::new());
                 }
                 by_level[step].push(p);
+                // Interior points of a row along angle, with the row's solved points; failing
+                // that (a criterion not reached at an end of the row), along speed with the
+                // rows of lower level. The row ends along speed.
+                if la > 0 {
+                    lines[p].push(nodes(angles_deg, &al, ai, la, &|j| si * na + j));
+                }
                 if ls > 0 {
                     lines[p].push(nodes(speeds_kmh, &sl, si, ls, &|j| j * na + ai));
-                } else if la > 0 {
-                    lines[p].push(nodes(angles_deg, &al, ai, la, &|j| si * na + j));
                 }
             }
         }
@@ -434,8 +440,8 @@ mod tests {
         assert_eq!(s.levels()[0], [0, 6, 56, 62], "the four corners first");
         assert_eq!(
             s.levels().len(),
-            7,
-            "end-speed rows in 4 steps, then 3 speed levels"
+            16,
+            "rows of 4 speed levels, each in 4 angle steps"
         );
         for (p, lines) in s.lines.iter().enumerate() {
             assert_eq!(lines.is_empty(), s.level(p) == 0);
@@ -456,18 +462,24 @@ mod tests {
                 .sum();
             assert!((p - f(x)).abs() < 1e-9, "x = {x}");
         }
-        // 225 km/h at 45° (speed level 3, angle level 0): along speed, 200 and 250 km/h first.
+        // 225 km/h at 45° (speed level 3, a row end): only along speed, 200 and 250 km/h first.
+        assert_eq!(s.lines[7].len(), 1);
         let first: Vec<usize> = s.lines[7][0].nodes.iter().map(|n| n.0).collect();
         assert_eq!(&first[..3], [0, 14, 28]);
-        // 325 km/h at 120°: along speed at 120°, through 300, 350 and 250 km/h; it waits for
-        // the five points of speed level < 3 at 120° (step ≤ 5), nothing else.
+        assert_eq!(s.level(7), 3 * 4);
+        // 325 km/h at 120° (speed level 3, angle level 3): along angle in its row, through 105°,
+        // 135° and 90°; failing that along speed at 120°, through 300, 350 and 250 km/h. It waits
+        // for the five points of angle level < 3 in its row and the five of speed level < 3 at
+        // 120°, nothing else.
         let first: Vec<usize> = s.lines[40][0].nodes.iter().map(|n| n.0).take(3).collect();
+        assert_eq!(first, [39, 41, 38]);
+        let first: Vec<usize> = s.lines[40][1].nodes.iter().map(|n| n.0).take(3).collect();
         assert_eq!(first, [33, 47, 19]);
-        assert_eq!(s.dependencies(40), [5, 19, 33, 47, 61]);
+        assert_eq!(s.dependencies(40), [5, 19, 33, 35, 36, 38, 39, 41, 47, 61]);
+        assert_eq!(s.level(40), 3 * 4 + 3);
         // 200 km/h at 60° (end speed, angle level 2): along angle at 200 km/h.
         let first: Vec<usize> = s.lines[1][0].nodes.iter().map(|n| n.0).take(3).collect();
         assert_eq!(first, [0, 3, 6]);
         assert_eq!(s.level(1), 2);
-        assert_eq!(s.level(40), 3 + 3);
     }
 }

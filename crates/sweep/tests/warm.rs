@@ -1,6 +1,8 @@
 //! Warm start across the grid (`xwind_sweep::warm`) on the synthetic simulator, a fig13-sized
-//! grid (9 speeds × 7 angles): the same statuses as a cold search, every converged U_cr within
-//! the tolerance above the true crossing, fewer simulations, and thread-count independence.
+//! grid (9 speeds × 7 angles), with the synthetic roll load as load index (as the solver adapter
+//! offers the overturning moment) unless said otherwise: the same statuses as a cold search,
+//! every converged U_cr within the tolerance above the true crossing, fewer simulations, and
+//! thread-count independence.
 
 mod common;
 
@@ -22,15 +24,16 @@ fn spec(warm: bool) -> SweepSpec {
     .expect("valid sweep")
 }
 
+/// A sweep as the solver adapter runs it: with a load index (here the synthetic roll load).
 fn run(warm: bool, jobs: usize) -> (SweepReport, String, usize) {
-    run_with(warm, false, jobs)
+    run_with(warm, true, jobs)
 }
 
 fn run_with(warm: bool, load_index: bool, jobs: usize) -> (SweepReport, String, usize) {
     let dir = scratch(match (warm, load_index) {
         (false, _) => "cold",
-        (true, false) => "warm",
-        (true, true) => "warm-load",
+        (true, false) => "warm-plain",
+        (true, true) => "warm",
     });
     let sim = SyntheticSimulator {
         load_index,
@@ -96,21 +99,22 @@ fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
         per_point(warm_runs)
     );
     assert_eq!(cold_runs, cold.simulations_run);
-    // Pinned (deterministic). The synthetic criteria are smooth, so the cold secant is already
-    // near its best here (≈ 2 runs per cluster of criteria); the gain is at the points of the
-    // last steps (predicted from neighbours one grid step away). The real model's margins are
-    // rougher and the gain larger: fig12a went from 34.0 to 24.6 runs per point.
-    assert_eq!((cold_runs, warm_runs), (1426, 1338));
+    // Pinned (deterministic): 22.6 → 15.4 runs per point. The synthetic criteria are smooth,
+    // so the cold secant is already near its best here (≈ 2 runs per cluster of criteria); the
+    // real model's margins are rougher (fig13: 31.6 cold, 21.8 warm).
+    assert_eq!((cold_runs, warm_runs), (1426, 972));
 }
 
 #[test]
 fn a_load_index_makes_predictions_across_angles_nearly_exact() {
     // The synthetic criteria are functions of the roll and side loads, so interpolating the roll
     // load at the neighbours' crossings (instead of U_cr) predicts them far better, most of all
-    // across 45° of attack angle (the steps of the end-speed rows).
+    // along angle (where the row order predicts most points). Interpolating U_cr itself along
+    // angle costs more than a cold search (1444 against 1426 runs): the index is what pays.
     let (cold, _, _) = run(false, 2);
     let (warm, _, warm_runs) = run_with(true, false, 2);
     let (loaded, _, load_runs) = run_with(true, true, 2);
+    assert_same_boundaries(&cold, &warm);
     assert_same_boundaries(&cold, &loaded);
     let schedule = xwind_sweep::warm::Schedule::new(
         &spec(true).grid.vehicle_speed_kmh,
@@ -128,8 +132,8 @@ fn a_load_index_makes_predictions_across_angles_nearly_exact() {
         );
     }
     println!("warm {warm_runs} runs, with the load index {load_runs}");
-    // Pinned (deterministic): 21.2 → 15.3 runs per point.
-    assert_eq!((warm_runs, load_runs), (1338, 962));
+    // Pinned (deterministic): 22.9 → 15.4 runs per point.
+    assert_eq!((warm_runs, load_runs), (1444, 972));
 }
 
 #[test]
