@@ -212,13 +212,13 @@ impl Schedule {
                     nodes: near.into_iter().map(|j| (at(j), values[j])).collect(),
                 }
             };
-        let rows_per_level = al.iter().copied().max().unwrap_or(0) as usize + 1;
+        let steps_per_row = al.iter().copied().max().unwrap_or(0) as usize + 1;
         for (si, &ls) in sl.iter().enumerate() {
             for (ai, &la) in al.iter().enumerate() {
                 let p = si * na + ai;
                 // Rows by speed level; in a row its two end angles first, then the others
-                // bisecting the angle spans (step = speed level · rows_per_level + angle level).
-                let step = ls as usize * rows_per_level + la as usize;
+                // bisecting the angle spans (step = speed level · steps_per_row + angle level).
+                let step = ls as usize * steps_per_row + la as usize;
                 if by_level.len() <= step {
                     by_level.resize(step + 1, Vec::new());
                 }
