@@ -120,10 +120,8 @@ pub struct Schedule {
     levels: Vec<Vec<usize>>,
     /// Per point: its step (position in `levels`).
     level_of: Vec<usize>,
-    /// Per point: the line to predict it along (none at step 0).
+    /// Per point: the lines to predict it along, in order of preference (none at step 0).
     lines: Vec<Vec<Line>>,
-    /// Per point: (V_T km/h, α_w deg).
-    coords: Vec<(f64, f64)>,
 }
 
 /// A steady wind-load index at a grid point: a function of the wind speed that the critical
@@ -156,10 +154,11 @@ impl<'a> Inverse<'a> {
     /// None when the index does not increase strictly over [lo, hi] at `at` (or is not finite).
     fn new(index: &'a dyn LoadIndex, at: (f64, f64), lo: f64, hi: f64) -> Option<Self> {
         let f = |u: f64| index.load(at.0, at.1, u);
-        let mut prev = f(lo);
-        if !prev.is_finite() {
+        let first = f(lo);
+        if !first.is_finite() {
             return None;
         }
+        let mut prev = first;
         for i in 1..=MONOTONE_SAMPLES {
             let v = f(lo + (hi - lo) * i as f64 / MONOTONE_SAMPLES as f64);
             if !(v.is_finite() && v > prev) {
@@ -171,7 +170,7 @@ impl<'a> Inverse<'a> {
             index,
             at,
             range: (lo, hi),
-            values: (f(lo), prev),
+            values: (first, prev),
         })
     }
 
@@ -235,9 +234,6 @@ impl Schedule {
             }
         }
         by_level.retain(|l| !l.is_empty());
-        let coords = (0..n)
-            .map(|p| (speeds_kmh[p / na], angles_deg[p % na]))
-            .collect();
         let mut level_of = vec![0; n];
         for (l, pts) in by_level.iter().enumerate() {
             for &p in pts {
@@ -248,7 +244,6 @@ impl Schedule {
             levels: by_level,
             level_of,
             lines,
-            coords,
         }
     }
 
@@ -258,7 +253,6 @@ impl Schedule {
             levels: vec![(0..points).collect()],
             level_of: vec![0; points],
             lines: vec![Vec::new(); points],
-            coords: vec![(f64::NAN, f64::NAN); points],
         }
     }
 
@@ -347,13 +341,18 @@ impl Schedule {
             let mut nodes = vec![available[below.min(above)], available[below.max(above)]];
             nodes.extend(third.map(|i| available[i]));
             let by_load = inverse.as_ref().and_then(|inv| {
+                // A node has a converged result, so it is in `solved` with its coordinates.
                 let loads: Vec<(usize, f64, f64)> = nodes
                     .iter()
                     .map(|&(p, xp, u)| {
-                        let (v, a) = self.coords[p];
-                        (p, xp, inv.index.load(v, a, u))
+                        let b = solved[p].as_ref()?;
+                        Some((
+                            p,
+                            xp,
+                            inv.index.load(b.vehicle_speed_kmh, b.attack_angle_deg, u),
+                        ))
                     })
-                    .collect();
+                    .collect::<Option<_>>()?;
                 from(line.x, &loads, &|l| inv.wind(l))
             });
             let (wind, step) = by_load.or_else(|| from(line.x, &nodes, &Some))?;

@@ -483,7 +483,6 @@ impl ContactGeometry {
     /// One Newton step on g' from the previous minimum `x0` (which moves by micrometres per
     /// step): accepted if it stays within the tracking bracket and does not raise the gap;
     /// otherwise None (the caller falls back to the bracketed search).
-    #[allow(clippy::too_many_arguments)]
     fn newton_step(
         &self,
         c: &PoseCtx,
@@ -491,8 +490,6 @@ impl ContactGeometry {
         x0: f64,
         zlo: f64,
         zhi: f64,
-        lo: f64,
-        hi: f64,
     ) -> Option<GapPoint> {
         if x0 <= zlo || x0 >= zhi {
             return None;
@@ -512,7 +509,6 @@ impl ContactGeometry {
         if g > g0 + 1e-12 {
             return None;
         }
-        let _ = (lo, hi);
         Some(self.point(c, zone, x, g, t, yl))
     }
 
@@ -709,7 +705,7 @@ impl ContactGeometry {
                 (g > SETTLE_GAP && g * q.cos_delta > SETTLE_GAP).then_some(q)
             };
             let follow = |x: f64| {
-                self.newton_step(&c, p.zone, x, zlo, zhi, lo, hi)
+                self.newton_step(&c, p.zone, x, zlo, zhi)
                     .or_else(|| far(x.clamp(zlo, zhi)))
                     .or_else(|| self.settle(&c, p.zone, x, TRACK_BRACKET, zlo, zhi, lo, hi))
             };
