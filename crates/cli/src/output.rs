@@ -55,6 +55,9 @@ pub fn print_summary(s: &Summary) {
     }
     let outcome = match &s.outcome {
         RunStatus::Completed => "completed, no derailment".to_string(),
+        RunStatus::Stopped { at_s } => {
+            format!("stopped at {at_s:.3} s: the watched criteria were all exceeded")
+        }
         RunStatus::Derailed { mode, at_s, wheel } => {
             format!("DERAILED ({mode:?}) at {at_s:.3} s, {wheel}")
         }

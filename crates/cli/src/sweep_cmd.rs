@@ -183,8 +183,11 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
         );
     }
     println!(
-        "  simulations per grid point: mean {:.1}, max {}",
-        b.totals.simulations_per_point_mean, b.totals.simulations_per_point_max
+        "  simulations per grid point: mean {:.1}, max {}; {} stopped early (every criterion they \
+         could still inform exceeded)",
+        b.totals.simulations_per_point_mean,
+        b.totals.simulations_per_point_max,
+        b.totals.stopped_runs
     );
     if r.manifest.aero_estimate {
         println!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");

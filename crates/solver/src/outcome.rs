@@ -35,6 +35,13 @@ pub enum RunStatus {
         /// Wheel that triggered the detection, e.g. `w1 L`.
         wheel: String,
     },
+    /// Stopped before the end time because every criterion the caller asked to watch had exceeded
+    /// its limit ([`crate::criteria::StopWhen`], used by sweeps). The criteria not exceeded by
+    /// then say nothing about the rest of the run, and the values of all are maxima up to `at_s`.
+    Stopped {
+        /// Time of the stop, s.
+        at_s: f64,
+    },
     /// The numerical solution left physical bounds (NaN or beyond limits). Never a number in a
     /// boundary.
     Diverged {

@@ -7,7 +7,7 @@ use std::time::Instant;
 use crate::aero::{relative_wind, Aero};
 use crate::contact::geometry::ContactGeometry;
 use crate::contact::wheel_rail::WheelRail;
-use crate::criteria::{MonitorSetup, Monitors, WheelSample};
+use crate::criteria::{MonitorSetup, Monitors, StopWhen, WheelSample};
 use crate::derailment::DerailmentDetector;
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
@@ -205,9 +205,20 @@ pub fn simulate(
     scenario: &Scenario,
     options: &Options,
 ) -> Result<Outcome, InputError> {
+    simulate_until(model, scenario, options, StopWhen::NEVER)
+}
+
+/// [`simulate`], stopping early once every criterion of `stop` has exceeded its limit
+/// ([`RunStatus::Stopped`]). Up to the stop the run is bit-identical to [`simulate`]'s.
+pub fn simulate_until(
+    model: &Model,
+    scenario: &Scenario,
+    options: &Options,
+    stop: StopWhen,
+) -> Result<Outcome, InputError> {
     let clock = Instant::now();
     let mut run = Run::start(model, scenario, options)?;
-    run.advance(options, false);
+    run.advance(options, false, stop);
     Ok(run.finish(model, clock.elapsed().as_secs_f64()))
 }
 
@@ -232,7 +243,7 @@ impl Prelude {
         options: &Options,
     ) -> Result<Prelude, InputError> {
         let mut run = Run::start(model, scenario, options)?;
-        run.advance(options, true);
+        run.advance(options, true, StopWhen::NEVER);
         Ok(Prelude {
             model: model.clone(),
             options: options.clone(),
@@ -263,8 +274,19 @@ pub fn simulate_from(
     scenario: &Scenario,
     options: &Options,
 ) -> Result<Outcome, InputError> {
+    simulate_from_until(prelude, model, scenario, options, StopWhen::NEVER)
+}
+
+/// [`simulate_from`] with an early stop (see [`simulate_until`]).
+pub fn simulate_from_until(
+    prelude: &Prelude,
+    model: &Model,
+    scenario: &Scenario,
+    options: &Options,
+    stop: StopWhen,
+) -> Result<Outcome, InputError> {
     if !prelude.fits(model, scenario, options) {
-        return simulate(model, scenario, options);
+        return simulate_until(model, scenario, options, stop);
     }
     let clock = Instant::now();
     scenario.validate()?;
@@ -275,7 +297,7 @@ pub fn simulate_from(
         scenario.attack_angle_deg.to_radians(),
     ));
     run.scenario = scenario.clone();
-    run.advance(options, false);
+    run.advance(options, false, stop);
     Ok(run.finish(model, clock.elapsed().as_secs_f64()))
 }
 
@@ -414,10 +436,10 @@ impl Run {
         })
     }
 
-    /// Step until the end time, derailment (if the options stop there) or divergence; with
-    /// `pause_at_wind`, stop instead at the last state before the first evaluation that carries
-    /// aerodynamic load (see [`Prelude`]).
-    fn advance(&mut self, options: &Options, pause_at_wind: bool) {
+    /// Step until the end time, derailment (if the options stop there), divergence or the early
+    /// stop `stop`; with `pause_at_wind`, stop instead at the last state before the first
+    /// evaluation that carries aerodynamic load (see [`Prelude`]).
+    fn advance(&mut self, options: &Options, pause_at_wind: bool, stop: StopWhen) {
         let scenario = &self.scenario;
         let n_steps = (scenario.end_s() / options.dt_s).round() as u64;
         let mut samples = [[WheelSample::default(); 2]; 4];
@@ -478,6 +500,10 @@ impl Run {
             {
                 return;
             }
+            if stop.met(self.monitors.exceeded()) {
+                self.status = RunStatus::Stopped { at_s: t };
+                return;
+            }
             if self.step >= n_steps {
                 return;
             }
@@ -503,7 +529,7 @@ impl Run {
             ..
         } = self;
         if let Some(ev) = &detector.event {
-            if matches!(status, RunStatus::Completed) {
+            if matches!(status, RunStatus::Completed | RunStatus::Stopped { .. }) {
                 status = RunStatus::Derailed {
                     mode: ev.mode,
                     at_s: ev.at_s,

@@ -449,3 +449,51 @@ fn geometric_limits_come_from_the_wheel_profile_for_other_profiles() {
         band.limit
     );
 }
+
+#[test]
+fn a_run_told_to_stop_once_its_criteria_are_exceeded_stops_at_the_last_first_exceedance() {
+    // Sweeps stop a run once every criterion it was run for has exceeded its limit. Up to the stop
+    // the run must be the full run: the stop time is the later of the two first exceedances of
+    // the full run, and every criterion equals that of a run that simply ends there.
+    use xwind_solver::{simulate_until, CriteriaSet, RunStatus, StopWhen};
+    let model = Model::default_model().with_track(TrackKind::Rigid);
+    let opt = Options::default();
+    let sc = scenario(32.0, 90.0, 1.0);
+    let full = simulate(&model, &sc, &opt).unwrap().summary;
+    assert_eq!(full.outcome, RunStatus::Completed);
+    let first = |k: &str| {
+        full.criteria[k]
+            .first_exceeded_s
+            .expect("exceeded at 32 m/s")
+    };
+    let t_stop = first("unloading").max(first("overturning"));
+    assert!(t_stop < 1.0, "first exceedances {t_stop} s");
+    let watch = |keys: &[&str]| StopWhen {
+        exceeded: CriteriaSet::of(keys.iter().copied()).unwrap(),
+    };
+    let cut = simulate_until(&model, &sc, &opt, watch(&["unloading", "overturning"]))
+        .unwrap()
+        .summary;
+    assert_eq!(cut.outcome, RunStatus::Stopped { at_s: t_stop });
+    let ends_there = simulate(&model, &scenario(32.0, 90.0, t_stop - 0.2), &opt)
+        .unwrap()
+        .summary;
+    assert_eq!(ends_there.run.steps, cut.run.steps);
+    assert_eq!(
+        serde_json::to_string(&ends_there.criteria).unwrap(),
+        serde_json::to_string(&cut.criteria).unwrap()
+    );
+    for (k, c) in &cut.criteria {
+        assert!(
+            c.value.unwrap_or(0.0) <= full.criteria[k].value.unwrap_or(0.0),
+            "{k}: a maximum up to the stop cannot exceed the whole run's"
+        );
+    }
+    // A set with a criterion that is never exceeded (no derailment at 32 m/s), and the empty
+    // set, never stop a run: both equal the full run.
+    for stop in [watch(&["unloading", "derailment"]), StopWhen::NEVER] {
+        let s = simulate_until(&model, &sc, &opt, stop).unwrap().summary;
+        assert_eq!(comparable(s), comparable(full.clone()));
+    }
+    assert!(CriteriaSet::of(["no_such_criterion"]).is_none());
+}

@@ -55,6 +55,10 @@ pub struct PointBoundaries {
     pub attack_angle_deg: f64,
     /// Simulations at this point.
     pub runs: usize,
+    /// Of these, runs stopped early because every criterion they could still inform had
+    /// exceeded its limit (see the search's early stop; 0 in files written before it existed).
+    #[serde(default)]
+    pub stopped_runs: usize,
     /// Winds of the runs that diverged, ascending, m/s.
     pub diverged_winds_ms: Vec<f64>,
     /// Warning boundary B_W = U_cr of `unloading`, m/s (`null`: not reached, unresolved or not
@@ -96,6 +100,9 @@ pub struct SweepTotals {
     pub simulations_per_point_mean: f64,
     /// Most simulations at one point.
     pub simulations_per_point_max: usize,
+    /// Runs stopped early (all the criteria they could still inform exceeded).
+    #[serde(default)]
+    pub stopped_runs: usize,
     /// Runs that diverged.
     pub diverged_runs: usize,
     /// (criterion, point) results that carry at least one flag.
@@ -218,6 +225,11 @@ impl PointBoundaries {
             vehicle_speed_kmh: point.vehicle_speed_kmh,
             attack_angle_deg: point.attack_angle_deg,
             runs: search.runs(),
+            stopped_runs: search
+                .observations()
+                .iter()
+                .filter(|o| o.record.is_stopped())
+                .count(),
             diverged_winds_ms: search.diverged_winds(),
             b_w_ms: u(WARNING_CRITERION),
             b_d_ms: u(DERAILMENT_CRITERION),
@@ -269,6 +281,7 @@ impl Boundaries {
                 simulations as f64 / points.len() as f64
             },
             simulations_per_point_max: points.iter().map(|p| p.runs).max().unwrap_or(0),
+            stopped_runs: points.iter().map(|p| p.stopped_runs).sum(),
             diverged_runs: points.iter().map(|p| p.diverged_winds_ms.len()).sum(),
             flagged_results: points
                 .iter()

@@ -29,6 +29,8 @@ use crate::study::{Study, STUDY_FILE};
 use crate::warm::Schedule;
 use crate::PROGRAM_VERSION;
 
+use xwind_solver::StopWhen;
+
 /// How to run a sweep.
 #[derive(Debug, Clone, Default)]
 pub struct RunOptions {
@@ -145,7 +147,12 @@ impl Shared<'_> {
 
     /// The record of `point` at `wind`: replayed from the journal if it is there, else simulated
     /// and journaled (unless the sweep is stopping). Returns whether it was replayed.
-    fn simulate(&self, point: &GridPoint, wind: f64) -> Result<(RunRecord, bool), SweepError> {
+    fn simulate(
+        &self,
+        point: &GridPoint,
+        wind: f64,
+        stop: StopWhen,
+    ) -> Result<(RunRecord, bool), SweepError> {
         if let Some(r) = self.replay.get(point.index, wind) {
             self.reused.fetch_add(1, Ordering::SeqCst);
             return Ok((r.clone(), true));
@@ -153,7 +160,7 @@ impl Shared<'_> {
         if self.stopping() {
             return Err(self.interrupted());
         }
-        let record = self.sim.run(point, wind).map_err(|source| {
+        let record = self.sim.run(point, wind, stop).map_err(|source| {
             self.stop.store(true, Ordering::SeqCst);
             SweepError::Simulation {
                 vehicle_speed_kmh: point.vehicle_speed_kmh,
@@ -183,7 +190,7 @@ impl Shared<'_> {
     ) -> Result<PointBoundaries, SweepError> {
         let mut search = PointSearch::with_hints(config.clone(), hints);
         while let Step::Run(wind) = search.next() {
-            let (record, reused) = self.simulate(point, wind)?;
+            let (record, reused) = self.simulate(point, wind, search.stop_when(wind))?;
             self.observer
                 .simulation_finished(point, wind, &record, reused, self.progress());
             search.observe(wind, record);
@@ -197,7 +204,7 @@ impl Shared<'_> {
 
     /// One run of a study; the point counts as done with its last wind.
     fn study_run(&self, point: &GridPoint, wind: f64) -> Result<RunRecord, SweepError> {
-        let (record, reused) = self.simulate(point, wind)?;
+        let (record, reused) = self.simulate(point, wind, StopWhen::NEVER)?;
         if self.remaining[point.index].fetch_sub(1, Ordering::SeqCst) == 1 {
             self.points_done.fetch_add(1, Ordering::SeqCst);
         }

@@ -74,4 +74,4 @@ pub const PROGRAM_VERSION: &str = env!("CARGO_PKG_VERSION");
 
 /// Version of the search algorithm; part of the configuration hash, so that a journal written by
 /// a different algorithm is not replayed.
-pub const SEARCH_VERSION: &str = "illinois-pchip-u2-warm/5";
+pub const SEARCH_VERSION: &str = "illinois-pchip-u2-warm-stop/6";

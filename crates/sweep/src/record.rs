@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use xwind_solver::outcome::Limit;
-use xwind_solver::{Outcome, RunStatus};
+use xwind_solver::{Outcome, RunStatus, StopWhen};
 
 /// One criterion as seen by one run.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -94,10 +94,47 @@ impl RunRecord {
                 limit: None,
             }
         });
-        RunRecord {
+        let mut record = RunRecord {
             outcome: status,
             criteria,
+        };
+        if record.is_stopped() {
+            record.keep_what_a_stop_says();
         }
+        record
+    }
+
+    /// The record of a complete run as it would have been had the run stopped early at `stop`:
+    /// unchanged unless every criterion of `stop` is exceeded; then marked stopped (at the
+    /// nominal time `at_s`) and cut as [`Self::from_outcome`] cuts a stopped run. For synthetic
+    /// simulators, which have no time.
+    pub fn stopped_at(mut self, stop: StopWhen, at_s: f64) -> RunRecord {
+        let exceeded = xwind_solver::CriteriaSet::of(
+            self.criteria
+                .iter()
+                .filter(|(k, c)| c.exceeded && k.as_str() != "derailment")
+                .map(|(k, _)| k.as_str()),
+        )
+        .unwrap_or_default();
+        if matches!(self.outcome, RunStatus::Completed) && stop.met(exceeded) {
+            self.outcome = RunStatus::Stopped { at_s };
+            self.keep_what_a_stop_says();
+        }
+        self
+    }
+
+    /// A run stopped once the criteria it was run for had all exceeded their limits: only the
+    /// criteria exceeded by then are kept (the others were not watched to the end). Their values
+    /// and margins are the largest up to the stop, lower bounds of the whole run's.
+    ///
+    /// NOTE: the margins are kept for the search's secant steps although they are cut short (the
+    /// last criterion to cross its limit stops the run just past it). Measured on the paper's
+    /// Fig. 12a sweep (`xwind sweep sweeps/fig12a.json --jobs 2 --fresh`): 223 runs with them,
+    /// 243 with the margins of stopped runs dropped (bisection), 228 with no early stop. A short
+    /// margin pulls the next step toward this wind, and a run there that does not exceed closes
+    /// the bracket.
+    fn keep_what_a_stop_says(&mut self) {
+        self.criteria.retain(|_, c| c.exceeded);
     }
 
     /// A diverged run: status only, no criterion values.
@@ -120,15 +157,22 @@ impl RunRecord {
         matches!(self.outcome, RunStatus::Diverged { .. })
     }
 
+    /// Whether the run was stopped early ([`StopWhen`]): its record holds only the criteria that
+    /// were exceeded by then.
+    pub fn is_stopped(&self) -> bool {
+        matches!(self.outcome, RunStatus::Stopped { .. })
+    }
+
     /// Whether the vehicle derailed.
     pub fn is_derailed(&self) -> bool {
         matches!(self.outcome, RunStatus::Derailed { .. })
     }
 
-    /// Short status word: `completed`, `derailed` or `diverged`.
+    /// Short status word: `completed`, `stopped`, `derailed` or `diverged`.
     pub fn status_word(&self) -> &'static str {
         match self.outcome {
             RunStatus::Completed => "completed",
+            RunStatus::Stopped { .. } => "stopped",
             RunStatus::Derailed { .. } => "derailed",
             RunStatus::Diverged { .. } => "diverged",
         }

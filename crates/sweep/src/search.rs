@@ -61,6 +61,17 @@
 //! bracket*: U_cr is `null`, and the result says up to which wind it was not exceeded and where the
 //! run diverged. A diverged run is never turned into a number.
 //!
+//! **Early stop** ([`PointSearch::stop_when`]). A run can only tell something about the criteria
+//! not yet resolved whose interval (lo, hi) contains its wind. It is told to stop as soon as all of
+//! those have exceeded their limits ([`xwind_solver::StopWhen`]; with `derailment` among them,
+//! only at derailment). A stopped run's record keeps just the criteria exceeded by then: a
+//! criterion it left out has no sample at that wind (it is not an unknown wall). The margins it
+//! keeps are maxima up to the stop, lower bounds of the whole run's: they steer secant steps like
+//! any other margin but never raise a non-monotone margin flag. Stopped runs end about 1 s into
+//! a 3.2 s run; on the paper's Fig. 13 grid a third of the runs stop early. A non-monotone
+//! criterion may then go unobserved at a wind above its bracket; that changes which crossing it
+//! reports (as the order of the probes does), not what a result means.
+//!
 //! **Non-monotone observations** are flagged per criterion ([`SearchFlag`]), never hidden: a wind
 //! not exceeded above one that was, or a margin that falls by more than [`MARGIN_NOISE`] as the
 //! wind rises. The reported U_cr is then the crossing found inside the final bracket.
@@ -74,6 +85,8 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+
+use xwind_solver::{CriteriaSet, StopWhen};
 
 use crate::record::RunRecord;
 
@@ -314,6 +327,8 @@ struct Sample {
     margin: Option<f64>,
     /// Zero wind taken as not exceeded, without a run.
     assumed: bool,
+    /// From a run stopped early: its margin is the largest up to the stop, a lower bound.
+    cut: bool,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -524,6 +539,31 @@ impl PointSearch {
         })
     }
 
+    /// When a run at `wind_ms` may stop early: once every criterion it can still tell something
+    /// about has exceeded its limit. Those are the criteria not yet resolved (open, or waiting for
+    /// the derailment bracket) whose interval (lo, hi) contains the wind (an end not yet known
+    /// counts as unbounded). The others are resolved, or have an observed wind on each side
+    /// already beyond this one; what such a criterion shows after the stop is not needed, and a
+    /// stopped run's record leaves it out rather than report a value cut short.
+    ///
+    /// NOTE: a run above every open criterion's crossing stops at the last first exceedance,
+    /// about 1 s into a 3.2 s run (the peaks follow the car body's entry into the wind); in the
+    /// paper's Fig. 13 sweep about 30 % of the runs are such runs.
+    pub fn stop_when(&self, wind_ms: f64) -> StopWhen {
+        let keys = (0..self.states.len()).filter(|&i| {
+            let samples = self.samples(i);
+            let ends = self.ends(&samples);
+            let inside = ends.lo.is_none_or(|e| e.wind < wind_ms)
+                && ends.hi.is_none_or(|e| wind_ms < e.wind);
+            inside && !matches!(self.plan_from(i, &samples, ends), Plan::Resolved { .. })
+        });
+        match CriteriaSet::of(keys.map(|i| self.states[i].key.as_str())) {
+            Some(exceeded) => StopWhen { exceeded },
+            // A criterion unknown to the solver: never stop early.
+            None => StopWhen::NEVER,
+        }
+    }
+
     /// Record the result of a run at `wind_ms` (normally the wind [`Self::next`] asked for; any
     /// wind is accepted).
     pub fn observe(&mut self, wind_ms: f64, record: RunRecord) {
@@ -618,9 +658,11 @@ impl PointSearch {
     /// U_min = 0 and no run was made there).
     fn samples(&self, i: usize) -> Vec<Sample> {
         let key = &self.states[i].key;
+        // A run stopped early says nothing of the criteria it left out (not exceeded by the stop).
         let mut v: Vec<Sample> = self
             .observations
             .iter()
+            .filter(|o| !o.record.is_stopped() || o.record.criterion(key).is_some())
             .map(|o| {
                 let (class, margin) = match o.record.criterion(key) {
                     None => (Class::Unknown, None),
@@ -632,6 +674,7 @@ impl PointSearch {
                     class,
                     margin,
                     assumed: false,
+                    cut: o.record.is_stopped(),
                 }
             })
             .collect();
@@ -641,6 +684,7 @@ impl PointSearch {
                 class: Class::NotExceeded,
                 margin: Some(ZERO_WIND_MARGIN),
                 assumed: true,
+                cut: false,
             });
         }
         v.sort_by(|a, b| a.wind.total_cmp(&b.wind));
@@ -1037,7 +1081,9 @@ fn flags(samples: &[Sample], ends: Ends) -> Vec<SearchFlag> {
     let mut inconsistent = false;
     for s in samples.iter().filter(|s| !s.assumed) {
         if let Some(m) = s.margin {
-            if m < running_max - MARGIN_NOISE {
+            // A margin cut short by an early stop is only a lower bound: it cannot show a fall
+            // (it still raises the running maximum, which the whole run's margin would too).
+            if m < running_max - MARGIN_NOISE && !s.cut {
                 falls = true;
             }
             running_max = running_max.max(m);

@@ -6,7 +6,9 @@
 
 use std::sync::{Arc, Mutex};
 
-use xwind_solver::{InputError, Model, Options, Outcome, Prelude, Scenario, SteadyOverturning};
+use xwind_solver::{
+    InputError, Model, Options, Outcome, Prelude, Scenario, SteadyOverturning, StopWhen,
+};
 
 use crate::grid::GridPoint;
 use crate::record::RunRecord;
@@ -16,9 +18,12 @@ use crate::warm::LoadIndex;
 /// Runs one simulation. Implementations must be deterministic (same point and wind → same
 /// record) for resume and thread-count independence to hold.
 pub trait Simulator: Sync {
-    /// Simulate `point` at wind `wind_ms` (m/s). An `Err` (invalid input, e.g. a time step beyond
-    /// the stability limit) stops the sweep; derailment and divergence are records, not errors.
-    fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError>;
+    /// Simulate `point` at wind `wind_ms` (m/s), stopping early once every criterion of `stop`
+    /// has exceeded its limit (a stopped run's record keeps only its exceeded criteria, see
+    /// [`RunRecord::from_outcome`]). An `Err` (invalid input, e.g. a time step beyond the
+    /// stability limit) stops the sweep; derailment and divergence are records, not errors.
+    fn run(&self, point: &GridPoint, wind_ms: f64, stop: StopWhen)
+        -> Result<RunRecord, InputError>;
 
     /// A steady wind-load index of the model for warm-start predictions ([`crate::warm`]);
     /// None: predictions interpolate the critical wind speeds themselves.
@@ -27,12 +32,12 @@ pub trait Simulator: Sync {
     }
 }
 
-/// Signature of `xwind_solver::simulate`.
-pub type SimulateFn = fn(&Model, &Scenario, &Options) -> Result<Outcome, InputError>;
+/// Signature of `xwind_solver::simulate_until`.
+pub type SimulateFn = fn(&Model, &Scenario, &Options, StopWhen) -> Result<Outcome, InputError>;
 
 /// The real simulator: builds the [`Scenario`] of a grid point and calls the solver.
 ///
-/// The solver function is injected (`SolverSimulator::new(model, sim, xwind_solver::simulate)`)
+/// The solver function is injected (`SolverSimulator::new(model, sim, xwind_solver::simulate_until)`)
 /// so that this crate does not depend on when `simulate` lands, and so that tests can stub it.
 #[derive(Debug, Clone)]
 pub struct SolverSimulator {
@@ -88,7 +93,7 @@ impl SolverSimulator {
     pub fn solver(model: Model, simulation: SimulationSection) -> Self {
         SolverSimulator {
             share_prelude: true,
-            ..SolverSimulator::new(model, simulation, xwind_solver::simulate)
+            ..SolverSimulator::new(model, simulation, xwind_solver::simulate_until)
         }
     }
 
@@ -126,13 +131,24 @@ impl SolverSimulator {
 }
 
 impl Simulator for SolverSimulator {
-    fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError> {
+    fn run(
+        &self,
+        point: &GridPoint,
+        wind_ms: f64,
+        stop: StopWhen,
+    ) -> Result<RunRecord, InputError> {
         let scenario = self.scenario(point, wind_ms);
         let outcome = if self.share_prelude {
             let prelude = self.prelude(point, &scenario)?;
-            xwind_solver::simulate_from(&prelude, &self.model, &scenario, &self.options)?
+            xwind_solver::simulate_from_until(
+                &prelude,
+                &self.model,
+                &scenario,
+                &self.options,
+                stop,
+            )?
         } else {
-            (self.simulate)(&self.model, &scenario, &self.options)?
+            (self.simulate)(&self.model, &scenario, &self.options, stop)?
         };
         Ok(RunRecord::from_outcome(&outcome))
     }

@@ -65,6 +65,9 @@ pub struct StudyAxes {
 pub enum StudyRunStatus {
     /// Reached its end time.
     Completed,
+    /// Stopped early once the criteria it watched were exceeded (never in a study: a study runs
+    /// every run to its end time).
+    Stopped,
     /// Derailed (the run stopped there).
     Derailed,
     /// The numerical solution diverged: no values.
@@ -199,6 +202,7 @@ impl Study {
         let finite = |x: f64| x.is_finite().then_some(x);
         let status: Cube<StudyRunStatus> = over_grid((ns, na, nw), records, &|r| match r.outcome {
             RunStatus::Completed => StudyRunStatus::Completed,
+            RunStatus::Stopped { .. } => StudyRunStatus::Stopped,
             RunStatus::Derailed { .. } => StudyRunStatus::Derailed,
             RunStatus::Diverged { .. } => StudyRunStatus::Diverged,
         });

@@ -17,7 +17,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use xwind_solver::outcome::{DerailmentMode, Limit};
-use xwind_solver::{InputError, RunStatus, CRITERIA};
+use xwind_solver::{InputError, RunStatus, StopWhen, CRITERIA};
 
 use crate::grid::GridPoint;
 use crate::record::{CriterionObs, RunRecord};
@@ -52,6 +52,9 @@ pub const CONTACT_BAND_MM: [f64; 2] = [-38.875, 57.0];
 
 /// Largest contact position relative to the magnitude of the smallest (synthetic shape).
 const CONTACT_MAX_RATIO: f64 = 0.2;
+
+/// Nominal time of a synthetic early stop, s (the synthetic physics has no time).
+const SYNTHETIC_STOP_S: f64 = 1.0;
 
 /// Margin of a value against an upper limit.
 fn margin(value: f64, limit: f64) -> f64 {
@@ -241,6 +244,10 @@ pub struct SyntheticSimulator {
     pub divergence: Divergence,
     /// Runs made so far (shared between clones).
     pub runs: Arc<AtomicUsize>,
+    /// Runs stopped early so far (shared between clones).
+    pub stopped: Arc<AtomicUsize>,
+    /// Ignore early stops: every run to its end (for comparisons).
+    pub run_to_end: bool,
     /// Set `cancel` once this many runs have been made (to test interruption).
     pub cancel_after: Option<(usize, Arc<std::sync::atomic::AtomicBool>)>,
     /// Offer the synthetic roll load as the warm start's load index (as the solver adapter
@@ -262,7 +269,12 @@ impl SyntheticSimulator {
 }
 
 impl Simulator for SyntheticSimulator {
-    fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError> {
+    fn run(
+        &self,
+        point: &GridPoint,
+        wind_ms: f64,
+        stop: StopWhen,
+    ) -> Result<RunRecord, InputError> {
         let n = self.runs.fetch_add(1, Ordering::SeqCst) + 1;
         if let Some((k, flag)) = &self.cancel_after {
             if n >= *k {
@@ -274,9 +286,17 @@ impl Simulator for SyntheticSimulator {
                 return Ok(RunRecord::diverged(0.5, "synthetic divergence"));
             }
         }
-        Ok(self
+        let record = self
             .physics
-            .record(point.vehicle_speed_kmh, point.attack_angle_deg, wind_ms))
+            .record(point.vehicle_speed_kmh, point.attack_angle_deg, wind_ms);
+        if self.run_to_end {
+            return Ok(record);
+        }
+        let record = record.stopped_at(stop, SYNTHETIC_STOP_S);
+        if record.is_stopped() {
+            self.stopped.fetch_add(1, Ordering::SeqCst);
+        }
+        Ok(record)
     }
 
     fn load_index(&self) -> Option<&dyn crate::warm::LoadIndex> {

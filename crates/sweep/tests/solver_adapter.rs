@@ -4,7 +4,7 @@
 mod common;
 
 use serde_json::json;
-use xwind_solver::{InputError, Model, Options, Outcome, Scenario};
+use xwind_solver::{CriteriaSet, InputError, Model, Options, Outcome, Scenario, StopWhen};
 use xwind_sweep::{GridPoint, RunRecord, SimulationSection, Simulator, SolverSimulator};
 
 fn outcome(status: serde_json::Value, margin: f64, exceeded: bool) -> Outcome {
@@ -30,7 +30,7 @@ fn outcome(status: serde_json::Value, margin: f64, exceeded: bool) -> Outcome {
     .expect("outcome JSON matches the solver's types")
 }
 
-fn stub(_m: &Model, sc: &Scenario, opt: &Options) -> Result<Outcome, InputError> {
+fn stub(_m: &Model, sc: &Scenario, opt: &Options, stop: StopWhen) -> Result<Outcome, InputError> {
     assert_eq!(opt.history_interval_s, None, "sweeps keep no histories");
     assert!(opt.stop_at_derailment);
     assert_eq!(opt.dt_s, 5e-5);
@@ -43,6 +43,12 @@ fn stub(_m: &Model, sc: &Scenario, opt: &Options) -> Result<Outcome, InputError>
             true,
         )),
         w if w > 40.0 => Err(InputError::new("dt_s", "beyond the stability limit")),
+        // Told to stop once `unloading` is exceeded: the solver's stopped outcome.
+        w if w == 30.0 && stop.exceeded == CriteriaSet::of(["unloading"]).unwrap() => Ok(outcome(
+            json!({ "status": "stopped", "at_s": 0.9 }),
+            0.05,
+            true,
+        )),
         w => Ok(outcome(
             json!({ "status": "completed" }),
             w / 20.0 - 1.0,
@@ -71,8 +77,28 @@ fn sim() -> SolverSimulator {
 }
 
 #[test]
+fn a_stopped_run_keeps_only_the_criteria_exceeded_by_the_stop() {
+    // The criteria not exceeded when a run stopped early were not watched to its end: the record
+    // leaves them out (the search then learns nothing about them from this run).
+    let stop = StopWhen {
+        exceeded: CriteriaSet::of(["unloading"]).unwrap(),
+    };
+    let rec = sim().run(&point(), 30.0, stop).unwrap();
+    assert!(rec.is_stopped());
+    assert_eq!(rec.status_word(), "stopped");
+    let u = rec.criterion("unloading").unwrap();
+    assert!(u.exceeded);
+    assert_eq!(u.margin, Some(0.05), "the margin up to the stop is kept");
+    assert!(rec.criterion("nadal").is_none());
+    assert!(rec.criterion("derailment").is_none());
+    // The same wind without a stop is a complete record with every criterion.
+    let full = sim().run(&point(), 30.0, StopWhen::NEVER).unwrap();
+    assert!(!full.is_stopped() && full.criterion("nadal").is_some());
+}
+
+#[test]
 fn builds_the_scenario_and_maps_the_outcome() {
-    let rec = sim().run(&point(), 25.0).unwrap();
+    let rec = sim().run(&point(), 25.0, StopWhen::NEVER).unwrap();
     let u = rec.criterion("unloading").unwrap();
     assert!(u.exceeded);
     assert_eq!(u.margin, Some(0.25));
@@ -89,7 +115,7 @@ fn builds_the_scenario_and_maps_the_outcome() {
 
 #[test]
 fn a_diverged_run_carries_no_numbers() {
-    let rec = sim().run(&point(), 55.0).unwrap();
+    let rec = sim().run(&point(), 55.0, StopWhen::NEVER).unwrap();
     assert!(rec.is_diverged());
     assert!(rec.criteria.is_empty());
     assert!(rec.criterion("unloading").is_none());
@@ -102,7 +128,7 @@ fn a_diverged_run_carries_no_numbers() {
 
 #[test]
 fn input_errors_are_passed_on() {
-    let e = sim().run(&point(), 45.0).unwrap_err();
+    let e = sim().run(&point(), 45.0, StopWhen::NEVER).unwrap_err();
     assert_eq!(e.key, "dt_s");
 }
 
@@ -122,16 +148,29 @@ fn the_shared_prelude_gives_the_records_of_runs_from_scratch() {
     // prelude the first built; every record equals the one of a run from scratch.
     let model = Model::default_model().with_track(xwind_solver::TrackKind::Rigid);
     let section = SimulationSection {
-        duration_s: 0.25,
+        duration_s: 0.6,
         dt_s: 1e-4,
         wind_entry_s: 0.1,
     };
     let shared = SolverSimulator::solver(model.clone(), section.clone());
-    let scratch = SolverSimulator::new(model, section, xwind_solver::simulate);
+    let scratch = SolverSimulator::new(model, section, xwind_solver::simulate_until);
     assert!(shared.share_prelude && !scratch.share_prelude);
-    for wind in [20.0, 35.0, 50.0] {
-        let a = shared.run(&point(), wind).unwrap();
-        let b = scratch.run(&point(), wind).unwrap();
+    let unloading = StopWhen {
+        exceeded: CriteriaSet::of(["unloading"]).unwrap(),
+    };
+    for (wind, stop) in [
+        (20.0, StopWhen::NEVER),
+        (35.0, StopWhen::NEVER),
+        (50.0, unloading),
+    ] {
+        let a = shared.run(&point(), wind, stop).unwrap();
+        let b = scratch.run(&point(), wind, stop).unwrap();
+        assert_eq!(
+            a.is_stopped(),
+            stop != StopWhen::NEVER,
+            "U = {wind}: {:?}",
+            a.outcome
+        );
         assert_eq!(
             serde_json::to_string(&a).unwrap(),
             serde_json::to_string(&b).unwrap(),

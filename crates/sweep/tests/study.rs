@@ -11,7 +11,7 @@ use std::sync::{Arc, Mutex};
 use common::{options, read, run_synthetic, scratch};
 use serde_json::{json, Value};
 use xwind_solver::outcome::{DerailmentMode, Limit};
-use xwind_solver::InputError;
+use xwind_solver::{InputError, StopWhen};
 use xwind_sweep::synthetic::{Divergence, SyntheticPhysics, SyntheticSimulator};
 use xwind_sweep::{
     run_sweep, GridPoint, NoObserver, Observer, PointBoundaries, Progress, RunRecord, Simulator,
@@ -56,12 +56,18 @@ struct Logging {
 }
 
 impl Simulator for Logging {
-    fn run(&self, point: &GridPoint, wind_ms: f64) -> Result<RunRecord, InputError> {
+    fn run(
+        &self,
+        point: &GridPoint,
+        wind_ms: f64,
+        stop: StopWhen,
+    ) -> Result<RunRecord, InputError> {
+        assert_eq!(stop, StopWhen::NEVER, "a study runs every run to its end");
         self.calls
             .lock()
             .unwrap()
             .push((point.index, wind_ms.to_bits()));
-        self.inner.run(point, wind_ms)
+        self.inner.run(point, wind_ms, stop)
     }
 }
 

@@ -30,16 +30,21 @@ fn run(warm: bool, jobs: usize) -> (SweepReport, String, usize) {
 }
 
 fn run_with(warm: bool, load_index: bool, jobs: usize) -> (SweepReport, String, usize) {
-    let dir = scratch(match (warm, load_index) {
-        (false, _) => "cold",
-        (true, false) => "warm-plain",
-        (true, true) => "warm",
-    });
     let sim = SyntheticSimulator {
         load_index,
         ..SyntheticSimulator::default()
     };
-    let report = run_sweep(&spec(warm), &sim, &options(&dir, jobs), &NoObserver).unwrap();
+    run_sim(warm, &sim, jobs)
+}
+
+fn run_sim(warm: bool, sim: &SyntheticSimulator, jobs: usize) -> (SweepReport, String, usize) {
+    let dir = scratch(match (warm, sim.load_index, sim.run_to_end) {
+        (false, _, _) => "cold",
+        (true, false, _) => "warm-plain",
+        (true, true, false) => "warm",
+        (true, true, true) => "warm-to-end",
+    });
+    let report = run_sweep(&spec(warm), sim, &options(&dir, jobs), &NoObserver).unwrap();
     let text = read(&dir, "boundaries.json");
     (report, text, sim.run_count())
 }
@@ -102,7 +107,7 @@ fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
     // Pinned (deterministic): 22.6 → 15.4 runs per point. The synthetic criteria are smooth,
     // so the cold secant is already near its best here (≈ 2 runs per cluster of criteria); the
     // real model's margins are rougher (fig13: 31.6 cold, 21.8 warm).
-    assert_eq!((cold_runs, warm_runs), (1426, 972));
+    assert_eq!((cold_runs, warm_runs), (1427, 973));
 }
 
 #[test]
@@ -110,7 +115,7 @@ fn a_load_index_makes_predictions_across_angles_nearly_exact() {
     // The synthetic criteria are functions of the roll and side loads, so interpolating the roll
     // load at the neighbours' crossings (instead of U_cr) predicts them far better, most of all
     // along angle (where the row order predicts most points). Interpolating U_cr itself along
-    // angle costs more than a cold search (1444 against 1426 runs): the index is what pays.
+    // angle costs more than a cold search (1443 against 1427 runs): the index is what pays.
     let (cold, _, _) = run(false, 2);
     let (warm, _, warm_runs) = run_with(true, false, 2);
     let (loaded, _, load_runs) = run_with(true, true, 2);
@@ -133,7 +138,39 @@ fn a_load_index_makes_predictions_across_angles_nearly_exact() {
     }
     println!("warm {warm_runs} runs, with the load index {load_runs}");
     // Pinned (deterministic): 22.9 → 15.4 runs per point.
-    assert_eq!((warm_runs, load_runs), (1444, 972));
+    assert_eq!((warm_runs, load_runs), (1443, 973));
+}
+
+#[test]
+fn early_stops_change_no_result() {
+    // A run stops once every criterion it can still inform has exceeded its limit; its record
+    // keeps only the exceeded criteria. Against the same sweep with every run to its end: the
+    // same statuses, every U_cr within the tolerance of the true crossing, and the runs stopped
+    // early are a large share of all.
+    let stopping = SyntheticSimulator {
+        load_index: true,
+        ..SyntheticSimulator::default()
+    };
+    let to_end = SyntheticSimulator {
+        run_to_end: true,
+        ..stopping.clone()
+    };
+    let to_end = SyntheticSimulator {
+        runs: Default::default(),
+        stopped: Default::default(),
+        ..to_end
+    };
+    let (full, _, full_runs) = run_sim(true, &to_end, 2);
+    let (cut, _, cut_runs) = run_sim(true, &stopping, 2);
+    assert_same_boundaries(&full, &cut);
+    let stopped = stopping.stopped.load(std::sync::atomic::Ordering::SeqCst);
+    println!("runs to the end {full_runs}; with early stops {cut_runs}, {stopped} stopped");
+    assert_eq!(to_end.stopped.load(std::sync::atomic::Ordering::SeqCst), 0);
+    // Pinned (deterministic): 162 of 973 runs stopped, at one run more than with every run to its
+    // end (a stopped run leaves out what it did not see exceeded). The synthetic physics has no
+    // time, so its stopped runs keep the whole run's margins; the solver's are cut short (see
+    // `RunRecord::from_outcome`), and there the stops save time, not runs.
+    assert_eq!((full_runs, cut_runs, stopped), (972, 973, 162));
 }
 
 #[test]

@@ -17,8 +17,8 @@ pub struct LvDuration {
     best: u64,
     best_end_s: Option<f64>,
     best_place: Option<Place>,
-    first_time_exceeded: Option<f64>,
-    first_distance_exceeded: Option<f64>,
+    pub(super) first_time_exceeded: Option<f64>,
+    pub(super) first_distance_exceeded: Option<f64>,
 }
 
 impl LvDuration {

@@ -7,7 +7,7 @@ use crate::outcome::{CriterionResult, Limit};
 /// Wheel rise relative to the rail head, reported in mm.
 #[derive(Debug, Clone)]
 pub struct WheelRise {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     note: Option<String>,
 }
 
@@ -45,7 +45,7 @@ pub struct ContactPosition {
     band: [f64; 2],
     min: Option<(f64, f64, Place)>,
     max: Option<(f64, f64, Place)>,
-    first_exceeded_s: Option<f64>,
+    pub(super) first_exceeded_s: Option<f64>,
     note: Option<String>,
 }
 

@@ -167,6 +167,30 @@ impl Monitors {
         self.contact_position.observe(s);
     }
 
+    /// The criteria exceeded so far, as a set over [`crate::CRITERIA`] (never `derailment`, which
+    /// is not a monitor). Cheap: read at every step by an early stop ([`StopWhen`]).
+    pub fn exceeded(&self) -> CriteriaSet {
+        let flags = [
+            self.nadal.ext.first_exceeded_s,
+            self.axle_sum.ext.first_exceeded_s,
+            self.lv.first_time_exceeded,
+            self.lv.first_distance_exceeded,
+            self.bogie_side.ext.first_exceeded_s,
+            self.prudhomme.ext.first_exceeded_s,
+            self.unloading.ext.first_exceeded_s,
+            self.overturning.ext.first_exceeded_s,
+            self.wheel_rise.ext.first_exceeded_s,
+            self.contact_position.first_exceeded_s,
+        ];
+        let mut set = CriteriaSet::EMPTY;
+        for (i, f) in flags.iter().enumerate() {
+            if f.is_some() {
+                set.0 |= 1 << i;
+            }
+        }
+        set
+    }
+
     /// Results by key (the derailment entry is added by the caller).
     pub fn report(&self) -> BTreeMap<String, CriterionResult> {
         let mut m = BTreeMap::new();
@@ -182,6 +206,74 @@ impl Monitors {
         m.insert("wheel_rise".into(), self.wheel_rise.result());
         m.insert("contact_position".into(), self.contact_position.result());
         m
+    }
+}
+
+/// A set of criteria, by their index in [`crate::CRITERIA`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub struct CriteriaSet(u16);
+
+impl CriteriaSet {
+    /// No criterion.
+    pub const EMPTY: CriteriaSet = CriteriaSet(0);
+
+    /// The set of the given keys; None if a key is not one of [`crate::CRITERIA`].
+    pub fn of<'a>(keys: impl IntoIterator<Item = &'a str>) -> Option<CriteriaSet> {
+        let mut set = CriteriaSet::EMPTY;
+        for k in keys {
+            let i = crate::CRITERIA.iter().position(|c| *c == k)?;
+            set.0 |= 1 << i;
+        }
+        Some(set)
+    }
+
+    /// Whether the set is empty.
+    pub fn is_empty(self) -> bool {
+        self.0 == 0
+    }
+
+    /// Whether every criterion of `other` is in this set.
+    pub fn contains_all(self, other: CriteriaSet) -> bool {
+        self.0 & other.0 == other.0
+    }
+
+    /// Whether criterion `key` is in the set.
+    pub fn contains(self, key: &str) -> bool {
+        crate::CRITERIA
+            .iter()
+            .position(|c| *c == key)
+            .is_some_and(|i| self.0 & (1 << i) != 0)
+    }
+
+    /// The keys in the set, in [`crate::CRITERIA`] order.
+    pub fn keys(self) -> impl Iterator<Item = &'static str> {
+        crate::CRITERIA
+            .iter()
+            .enumerate()
+            .filter(move |(i, _)| self.0 & (1 << i) != 0)
+            .map(|(_, k)| *k)
+    }
+}
+
+/// When to end a run before its end time besides derailment: once every criterion of the set has
+/// exceeded its limit (a sweep's run needs no more once the criteria it was run for are all
+/// exceeded; a criterion's *value* is then the largest up to the stop, not over the whole run).
+/// The empty set (default) never stops a run; a set with `derailment` stops only at derailment.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StopWhen {
+    /// The criteria that must all have exceeded their limits.
+    pub exceeded: CriteriaSet,
+}
+
+impl StopWhen {
+    /// Never stop early.
+    pub const NEVER: StopWhen = StopWhen {
+        exceeded: CriteriaSet::EMPTY,
+    };
+
+    /// Whether a run whose monitors report `exceeded` should stop now.
+    pub fn met(self, exceeded: CriteriaSet) -> bool {
+        !self.exceeded.is_empty() && exceeded.contains_all(self.exceeded)
     }
 }
 

@@ -8,7 +8,7 @@ use crate::outcome::CriterionResult;
 /// Sliding-mean axle lateral force.
 #[derive(Debug, Clone)]
 pub struct Prudhomme {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     window: usize,
     buf: Vec<[f64; 4]>,
     head: usize,

@@ -7,7 +7,7 @@ use crate::outcome::CriterionResult;
 /// (1) Nadal: max over wheels of Q/P, Q toward the field side, while P ≥ threshold·P0.
 #[derive(Debug, Clone)]
 pub struct Nadal {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     p_min: [[f64; 2]; 4],
 }
 
@@ -46,7 +46,7 @@ impl Nadal {
 /// (2) Weinstock: max over axles of |Q_L|/P_L + |Q_R|/P_R, both wheels above the threshold.
 #[derive(Debug, Clone)]
 pub struct AxleSum {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     p_min: [[f64; 2]; 4],
 }
 
@@ -80,7 +80,7 @@ impl AxleSum {
 /// side above the threshold.
 #[derive(Debug, Clone)]
 pub struct BogieSide {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     p_min: [[f64; 2]; 4],
 }
 

@@ -8,7 +8,7 @@ use crate::outcome::CriterionResult;
 /// Wheel unloading: 1.0 for a lifted wheel (P clipped at 0).
 #[derive(Debug, Clone)]
 pub struct Unloading {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     p0: [[f64; 2]; 4],
 }
 
@@ -41,7 +41,7 @@ impl Unloading {
 /// Overturning coefficient per bogie.
 #[derive(Debug, Clone)]
 pub struct Overturning {
-    ext: Extreme,
+    pub(super) ext: Extreme,
     windward: Option<usize>,
 }
 
