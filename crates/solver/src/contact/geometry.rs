@@ -149,6 +149,13 @@ pub struct PoseCtx {
     tc: (f64, f64),
 }
 
+impl PoseCtx {
+    /// Direction of the axle a = R_z(ψ)R_x(φ)e_y = (−sψcφ, cψcφ, sφ) (track frame).
+    pub fn axle(&self) -> [f64; 3] {
+        [-self.spsi * self.cphi, self.cpsi * self.cphi, self.sphi]
+    }
+}
+
 /// Evaluated trace-line point.
 #[derive(Debug, Clone, Copy)]
 struct Trace {

@@ -213,9 +213,7 @@ impl WheelRail {
             out.min_gap = pts[0].gap;
             out.min_gap_wheel_y = pts[0].wheel_y;
         }
-        let (sphi, cphi) = m.pose.roll.sin_cos();
-        let (spsi, cpsi) = m.pose.yaw.sin_cos();
-        let axle = [-spsi * cphi, cpsi * cphi, sphi];
+        let axle = c.axle();
         let omega = [
             m.spin * axle[0] + m.vroll,
             m.spin * axle[1],
