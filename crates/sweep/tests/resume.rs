@@ -72,6 +72,9 @@ fn interrupt_and_resume(after: usize) -> bool {
     );
 
     let warm_started = read(&dir, "journal.jsonl").contains("\"vehicle_speed_kmh\":300.0");
+    // The journal holds runs stopped early (records with only their exceeded criteria) too, and
+    // they replay like any other.
+    assert!(read(&dir, "journal.jsonl").contains("\"status\":\"stopped\""));
 
     let sim2 = SyntheticSimulator::default();
     let report = run_sweep(&tiny_spec(), &sim2, &options(&dir, 1), &NoObserver).unwrap();

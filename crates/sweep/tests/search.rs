@@ -542,3 +542,59 @@ fn hints_outside_the_range_or_on_unreached_criteria_change_nothing_reported() {
     .unwrap();
     assert_eq!((first.wind_ms, first.method), (50.5, StepMethod::Hint));
 }
+
+#[test]
+fn a_run_may_stop_once_the_criteria_whose_brackets_hold_its_wind_are_exceeded() {
+    use xwind_solver::{CriteriaSet, StopWhen};
+    let cfg = config(&["nadal", "unloading", "derailment"], 0.0, 60.0, 0.1);
+    let set = |keys: &[&str]| StopWhen {
+        exceeded: CriteriaSet::of(keys.iter().copied()).unwrap(),
+    };
+    let mut s = PointSearch::new(cfg);
+    // Nothing observed: every bracket is (0, ∞), every criterion must be seen to the end.
+    assert_eq!(
+        s.stop_when(60.0),
+        set(&["nadal", "unloading", "derailment"])
+    );
+    // U = 60 derails and exceeds both; U = 30 exceeds unloading only.
+    s.observe(
+        60.0,
+        record(&[("nadal", 0.5), ("unloading", 0.5), ("derailment", 1.0)]),
+    );
+    s.observe(
+        30.0,
+        record(&[("nadal", -0.2), ("unloading", 0.1), ("derailment", -1.0)]),
+    );
+    // Brackets: nadal (30, 60), unloading (0, 30), derailment (30, 60).
+    assert_eq!(s.stop_when(40.0), set(&["nadal", "derailment"]));
+    assert_eq!(s.stop_when(20.0), set(&["unloading"]));
+    // A stopped run at 40 m/s with nadal exceeded: nadal's bracket closes to (30, 40); it says
+    // nothing of derailment (left out), which keeps (30, 60) and gets no flag.
+    let mut stopped = record(&[("nadal", 0.01)]);
+    stopped.outcome = RunStatus::Stopped { at_s: 1.1 };
+    s.observe(40.0, stopped);
+    let r = s.results_map();
+    assert_eq!(
+        (r["nadal"].lo_ms, r["nadal"].hi_ms),
+        (Some(30.0), Some(40.0))
+    );
+    assert_eq!(
+        (r["derailment"].lo_ms, r["derailment"].hi_ms),
+        (Some(30.0), Some(60.0))
+    );
+    assert!(r["derailment"].flags.is_empty());
+    // A stopped run's margin is a lower bound: a smaller one above a full run's raises no
+    // non-monotone flag (a full run's would).
+    let mut low = record(&[("nadal", 0.005), ("derailment", 1.0)]);
+    low.outcome = RunStatus::Stopped { at_s: 1.0 };
+    low.criteria.remove("derailment");
+    s.observe(50.0, low);
+    assert!(s.results_map()["nadal"].flags.is_empty());
+    s.observe(
+        55.0,
+        record(&[("nadal", 0.001), ("unloading", 0.5), ("derailment", 1.0)]),
+    );
+    assert!(s.results_map()["nadal"]
+        .flags
+        .contains(&SearchFlag::NonMonotoneMargin));
+}
