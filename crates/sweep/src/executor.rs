@@ -14,6 +14,7 @@ use std::sync::Arc;
 use std::time::Instant;
 
 use rayon::prelude::*;
+use xwind_solver::StopWhen;
 
 use crate::boundaries::{write_atomic, Boundaries, PointBoundaries, BOUNDARIES_FILE};
 use crate::error::SweepError;
@@ -28,8 +29,6 @@ use crate::spec::{SweepMode, SweepSpec, WindRange};
 use crate::study::{Study, STUDY_FILE};
 use crate::warm::Schedule;
 use crate::PROGRAM_VERSION;
-
-use xwind_solver::StopWhen;
 
 /// How to run a sweep.
 #[derive(Debug, Clone, Default)]

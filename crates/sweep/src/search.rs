@@ -85,7 +85,6 @@
 use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
-
 use xwind_solver::{CriteriaSet, StopWhen};
 
 use crate::record::RunRecord;
@@ -542,13 +541,14 @@ impl PointSearch {
     /// When a run at `wind_ms` may stop early: once every criterion it can still tell something
     /// about has exceeded its limit. Those are the criteria not yet resolved (open, or waiting for
     /// the derailment bracket) whose interval (lo, hi) contains the wind (an end not yet known
-    /// counts as unbounded). The others are resolved, or have an observed wind on each side
-    /// already beyond this one; what such a criterion shows after the stop is not needed, and a
-    /// stopped run's record leaves it out rather than report a value cut short.
+    /// counts as unbounded). The others are resolved, or already known at this wind: not exceeded
+    /// at a wind above it (lo ≥ U) or exceeded at one below it (hi ≤ U). What such a criterion
+    /// shows after the stop is not needed, and a stopped run's record leaves it out rather than
+    /// report a value cut short.
     ///
     /// NOTE: a run above every open criterion's crossing stops at the last first exceedance,
     /// about 1 s into a 3.2 s run (the peaks follow the car body's entry into the wind); in the
-    /// paper's Fig. 13 sweep about 30 % of the runs are such runs.
+    /// paper's Fig. 13 sweep a third of the runs (480 of 1432) are such runs.
     pub fn stop_when(&self, wind_ms: f64) -> StopWhen {
         let keys = (0..self.states.len()).filter(|&i| {
             let samples = self.samples(i);

@@ -236,23 +236,6 @@ impl CriteriaSet {
     pub fn contains_all(self, other: CriteriaSet) -> bool {
         self.0 & other.0 == other.0
     }
-
-    /// Whether criterion `key` is in the set.
-    pub fn contains(self, key: &str) -> bool {
-        crate::CRITERIA
-            .iter()
-            .position(|c| *c == key)
-            .is_some_and(|i| self.0 & (1 << i) != 0)
-    }
-
-    /// The keys in the set, in [`crate::CRITERIA`] order.
-    pub fn keys(self) -> impl Iterator<Item = &'static str> {
-        crate::CRITERIA
-            .iter()
-            .enumerate()
-            .filter(move |(i, _)| self.0 & (1 << i) != 0)
-            .map(|(_, k)| *k)
-    }
 }
 
 /// When to end a run before its end time besides derailment: once every criterion of the set has
