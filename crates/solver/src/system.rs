@@ -143,6 +143,37 @@ pub struct CoupledSystem {
     pub contacts: PerWheel<WheelContact>,
     /// Last evaluation: aerodynamic loads applied.
     pub wind_loads: BodyLoads,
+    /// Inputs and generalized forces of each wheelset's last contact evaluation, for reuse while
+    /// every evaluation scans (see `contact_forces`).
+    memo: [Option<ContactMemo>; 4],
+}
+
+/// The inputs of a wheelset's contact evaluation, bit for bit, and what it gave.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct ContactMemo {
+    inputs: [u64; 24],
+    gen: [f64; 5],
+}
+
+impl ContactMemo {
+    fn inputs(
+        q5: &[f64],
+        v5: &[f64],
+        speed: f64,
+        creep: bool,
+        rail: &[RailMotion; 2],
+    ) -> [u64; 24] {
+        let mut k = [0u64; 24];
+        let values = q5.iter().chain(v5).copied().chain([speed]).chain(
+            rail.iter()
+                .flat_map(|r| [r.y, r.z, r.roll, r.vy, r.vz, r.vroll]),
+        );
+        for (slot, x) in k.iter_mut().zip(values) {
+            *slot = x.to_bits();
+        }
+        k[23] = u64::from(creep);
+        k
+    }
 }
 
 impl CoupledSystem {
@@ -172,6 +203,7 @@ impl CoupledSystem {
             rail_loads: [[RailLoad::default(); 2]; 4],
             contacts: [[WheelContact::default(); 2]; 4],
             wind_loads: BodyLoads::default(),
+            memo: [None; 4],
         }
     }
 
@@ -189,11 +221,39 @@ impl CoupledSystem {
     /// the wheelset generalized forces to `force` and stores the rail loads.
     fn contact_forces(&mut self, q: &[f64], v: &[f64], force: &mut [f64; N_DOF]) {
         let speed = self.speed;
-        let scan = self.contact_scan_interval <= 1 || self.evals % self.contact_scan_interval == 0;
+        let stateless = self.contact_scan_interval <= 1;
+        if !stateless && self.memo.iter().any(Option::is_some) {
+            // Tracking between scans: results depend on the previous step, nothing is reused.
+            self.memo = [None; 4];
+        }
+        let scan = stateless || self.evals % self.contact_scan_interval == 0;
         self.evals += 1;
         for w in 0..4 {
             let b = wheelset_body(w);
             let r = 5 * b..5 * b + 5;
+            // NOTE: while every evaluation scans (the static solve), a contact is a function of
+            // its inputs alone, so a wheelset whose inputs are bit for bit those of its last
+            // evaluation keeps that result (its contacts and rail loads are still stored). The
+            // static solve's finite-difference Jacobian perturbs one coordinate at a time: this
+            // spares the three wheelsets it does not move, and every wheelset for the 15 car-body
+            // and bogie coordinates.
+            let key = stateless.then(|| {
+                ContactMemo::inputs(
+                    &q[r.clone()],
+                    &v[r.clone()],
+                    speed,
+                    self.creep_on,
+                    &self.rail_motion[w],
+                )
+            });
+            if let (Some(k), Some(m)) = (key, self.memo[w]) {
+                if k == m.inputs {
+                    for (f, g) in force[r].iter_mut().zip(m.gen) {
+                        *f += g;
+                    }
+                    continue;
+                }
+            }
             let gen = wheelset_contact(
                 &self.contact,
                 &q[r.clone()],
@@ -205,6 +265,9 @@ impl CoupledSystem {
                 &mut self.contacts[w],
                 &mut self.rail_loads[w],
             );
+            if let Some(inputs) = key {
+                self.memo[w] = Some(ContactMemo { inputs, gen });
+            }
             for (f, g) in force[r].iter_mut().zip(gen) {
                 *f += g;
             }
@@ -268,5 +331,51 @@ impl Dynamics for CoupledSystem {
                 &mut a[N_DOF..],
             );
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::{Model, Scenario, TrackKind};
+
+    #[test]
+    fn reused_contacts_equal_fresh_evaluations_bit_for_bit() {
+        // While every evaluation scans, a wheelset whose inputs did not change keeps its last
+        // contact result: a sequence of one-coordinate perturbations, as in the static solve's
+        // Jacobian, gives the same forces, contacts and rail loads as a fresh system each time.
+        let model = Model::default_model().with_track(TrackKind::Ballasted);
+        let sc = Scenario::default();
+        let mut sys = crate::simulate::build_system(&model, &sc).unwrap();
+        sys.contact_scan_interval = 1;
+        sys.creep_on = false;
+        let mut q = [0.0; N_DOF];
+        for w in 0..4 {
+            q[crate::vehicle::ix(3 + w, crate::vehicle::dof::Z)] = 2e-5;
+        }
+        let y = sys.vehicle.relaxed_aux(&q);
+        let mut perturbed = Vec::new();
+        for k in [0, 17, 17, 3, 22, 22, 8] {
+            let mut qk = q;
+            qk[k] += 1e-7;
+            perturbed.push(qk);
+            perturbed.push(q);
+        }
+        for qk in &perturbed {
+            let mut a = [0.0; N_DOF];
+            sys.vehicle_residual(qk, &y, &mut a);
+            let mut fresh = crate::simulate::build_system(&model, &sc).unwrap();
+            fresh.contact_scan_interval = 1;
+            fresh.creep_on = false;
+            let mut b = [0.0; N_DOF];
+            fresh.vehicle_residual(qk, &y, &mut b);
+            assert_eq!(a.map(f64::to_bits), b.map(f64::to_bits));
+            // (Debug text: a contact without a competing basin holds a NaN, never equal to itself.)
+            assert_eq!(
+                format!("{:?}{:?}", sys.contacts, sys.rail_loads),
+                format!("{:?}{:?}", fresh.contacts, fresh.rail_loads)
+            );
+        }
+        assert!(sys.memo.iter().all(Option::is_some));
     }
 }

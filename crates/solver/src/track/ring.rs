@@ -1116,7 +1116,8 @@ impl BallastedTrack {
     }
 
     /// Probe the stiffness (`rates = false`) or damping (`rates = true`) matrix of one ring:
-    /// column i = −f(e_i).
+    /// column i = −f(e_i). Dense, for tests; the blocks are probed by [`Self::block_matrices`].
+    #[cfg(test)]
     fn ring_matrix(&mut self, rates: bool) -> DMatrix<f64> {
         let nd = self.ring_dof;
         let mut kmat = DMatrix::zeros(nd, nd);
@@ -1142,6 +1143,48 @@ impl BallastedTrack {
     #[cfg(test)]
     fn ring_stiffness(&mut self) -> DMatrix<f64> {
         self.ring_matrix(false)
+    }
+
+    /// The stiffness (`rates = false`) or damping (`rates = true`) matrix of each block of
+    /// coordinates in `groups` (each sorted), probed for all blocks at once: probe c sets the c-th
+    /// coordinate of every block to 1, and block g's column c is −f on its own coordinates.
+    ///
+    /// NOTE: no force of one block depends on another block's coordinates (the slot domain
+    /// decouples them; `stiffness_is_symmetric_and_block_diagonal` checks the exact zeros), so
+    /// each entry is computed from the same terms as with a single unit coordinate, bit for bit:
+    /// as many probes as the largest block has coordinates (≈ 17) instead of one per coordinate
+    /// of the ring (≈ 550).
+    fn block_matrices(&mut self, groups: &[Vec<usize>], rates: bool) -> Vec<DMatrix<f64>> {
+        let nd = self.ring_dof;
+        let mut out: Vec<DMatrix<f64>> = groups
+            .iter()
+            .map(|g| DMatrix::zeros(g.len(), g.len()))
+            .collect();
+        let width = groups.iter().map(Vec::len).max().unwrap_or(0);
+        let mut e = vec![0.0; nd];
+        let zeros = vec![0.0; nd];
+        let mut f = vec![0.0; nd];
+        for c in 0..width {
+            for g in groups.iter().filter(|g| g.len() > c) {
+                e[g[c]] = 1.0;
+            }
+            if rates {
+                self.internal_forces(&zeros, &e, &mut f);
+            } else {
+                self.internal_forces(&e, &zeros, &mut f);
+            }
+            for (g, m) in groups
+                .iter()
+                .zip(out.iter_mut())
+                .filter(|(g, _)| g.len() > c)
+            {
+                for (r, &d) in g.iter().enumerate() {
+                    m[(r, c)] = -f[d];
+                }
+                e[g[c]] = 0.0;
+            }
+        }
+        out
     }
 
     /// Largest ω (undamped) and damping rate λ (eigenvalue of M⁻¹C) of a block with the current
@@ -1238,8 +1281,6 @@ impl BallastedTrack {
     fn build_blocks(&mut self) {
         let nb = self.nb;
         let n = self.n_sleepers;
-        let kmat = self.ring_matrix(false);
-        let cmat = self.ring_matrix(true);
         let mut groups: Vec<Vec<usize>> = (0..n)
             .map(|slot| {
                 (0..SLOT_DOF)
@@ -1261,14 +1302,15 @@ impl BallastedTrack {
                 }
             }
         }
+        for g in &mut groups {
+            g.sort_unstable();
+        }
+        let kmats = self.block_matrices(&groups, false);
+        let cmats = self.block_matrices(&groups, true);
         let cap = EFFECTIVE_OMEGA_CAP_PER_LIMIT * self.omega_lim;
         let mut omega_eff_max: f64 = 0.0;
         let mut blocks = Vec::with_capacity(groups.len());
-        for mut dofs in groups {
-            dofs.sort_unstable();
-            let nd = dofs.len();
-            let k = DMatrix::from_fn(nd, nd, |r, c| kmat[(dofs[r], dofs[c])]);
-            let c = DMatrix::from_fn(nd, nd, |r, cc| cmat[(dofs[r], dofs[cc])]);
+        for ((dofs, k), c) in groups.into_iter().zip(kmats).zip(cmats) {
             let (_, _, mut w_eff) = self.block_rates(&dofs, &k, &c);
             if w_eff > cap {
                 // NOTE: explicit-integration conditioning. The rail's polar inertia is small and the
@@ -1533,6 +1575,30 @@ mod tests {
             }
         }
         assert!(count.iter().all(|&c| c == 1));
+    }
+
+    #[test]
+    fn blocks_probed_together_equal_the_dense_matrix_bit_for_bit() {
+        for cutoff in [1.0, 2.0] {
+            let mut tr = default_track(32, cutoff);
+            let groups: Vec<Vec<usize>> = tr.blocks.iter().map(|b| b.dofs.clone()).collect();
+            for rates in [false, true] {
+                let dense = tr.ring_matrix(rates);
+                let blocks = tr.block_matrices(&groups, rates);
+                for (g, m) in groups.iter().zip(&blocks) {
+                    for (r, &dr) in g.iter().enumerate() {
+                        for (c, &dc) in g.iter().enumerate() {
+                            assert_eq!(m[(r, c)].to_bits(), dense[(dr, dc)].to_bits());
+                        }
+                    }
+                }
+                if !rates {
+                    for (b, m) in tr.blocks.iter().zip(&blocks) {
+                        assert_eq!(&b.stiffness, m);
+                    }
+                }
+            }
+        }
     }
 
     #[test]
