@@ -500,7 +500,7 @@ impl Run {
             {
                 return;
             }
-            if stop.met(self.monitors.exceeded()) {
+            if stop.met_by(&self.monitors) {
                 self.status = RunStatus::Stopped { at_s: t };
                 return;
             }

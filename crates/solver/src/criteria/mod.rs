@@ -258,6 +258,11 @@ impl StopWhen {
     pub fn met(self, exceeded: CriteriaSet) -> bool {
         !self.exceeded.is_empty() && exceeded.contains_all(self.exceeded)
     }
+
+    /// [`Self::met`] for the monitors of a run (read only when there is something to watch).
+    pub fn met_by(self, monitors: &Monitors) -> bool {
+        !self.exceeded.is_empty() && self.met(monitors.exceeded())
+    }
 }
 
 #[cfg(test)]
