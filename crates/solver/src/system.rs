@@ -151,9 +151,13 @@ pub struct CoupledSystem {
 /// The inputs of a wheelset's contact evaluation, bit for bit, and what it gave.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct ContactMemo {
-    inputs: [u64; 24],
+    inputs: [u64; MEMO_INPUTS],
     gen: [f64; 5],
 }
+
+/// Inputs of a wheelset's contact: its five coordinates and rates, the speed, the six motion
+/// components of each rail under it, and the creep switch.
+const MEMO_INPUTS: usize = 5 + 5 + 1 + 2 * 6 + 1;
 
 impl ContactMemo {
     fn inputs(
@@ -162,16 +166,25 @@ impl ContactMemo {
         speed: f64,
         creep: bool,
         rail: &[RailMotion; 2],
-    ) -> [u64; 24] {
-        let mut k = [0u64; 24];
-        let values = q5.iter().chain(v5).copied().chain([speed]).chain(
-            rail.iter()
-                .flat_map(|r| [r.y, r.z, r.roll, r.vy, r.vz, r.vroll]),
-        );
+    ) -> [u64; MEMO_INPUTS] {
+        let values = q5
+            .iter()
+            .chain(v5)
+            .copied()
+            .chain([speed])
+            .chain(
+                rail.iter()
+                    .flat_map(|r| [r.y, r.z, r.roll, r.vy, r.vz, r.vroll]),
+            )
+            .map(f64::to_bits)
+            .chain([u64::from(creep)]);
+        let mut k = [0u64; MEMO_INPUTS];
+        let mut n = 0;
         for (slot, x) in k.iter_mut().zip(values) {
-            *slot = x.to_bits();
+            *slot = x;
+            n += 1;
         }
-        k[23] = u64::from(creep);
+        debug_assert_eq!(n, MEMO_INPUTS, "every input in the key");
         k
     }
 }

@@ -152,13 +152,9 @@ fn early_stops_change_no_result() {
         ..SyntheticSimulator::default()
     };
     let to_end = SyntheticSimulator {
+        load_index: true,
         run_to_end: true,
-        ..stopping.clone()
-    };
-    let to_end = SyntheticSimulator {
-        runs: Default::default(),
-        stopped: Default::default(),
-        ..to_end
+        ..SyntheticSimulator::default()
     };
     let (full, _, full_runs) = run_sim(true, &to_end, 2);
     let (cut, _, cut_runs) = run_sim(true, &stopping, 2);
