@@ -166,30 +166,46 @@ fn wind_from_the_right_mirrors_wind_from_the_left() {
     assert!((l.peaks.carbody_lateral_mm + r.peaks.carbody_lateral_mm).abs() < 1e-6);
 }
 
-#[test]
-fn halving_the_time_step_changes_every_criterion_by_less_than_one_percent() {
-    let sc = scenario(20.0, 90.0, 0.8);
-    let (a, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
-    let (b, _) = run(
-        TrackKind::Rigid,
-        sc,
-        Options {
-            dt_s: 5e-5,
-            ..Options::default()
-        },
-    );
+/// Every criterion's value, minimum and maximum of `a` and `b` agree within 1 % (criteria that stay
+/// at zero, no L/V above 0.8, compare absolutely to 1e-6).
+fn assert_criteria_within_one_percent(a: &Summary, b: &Summary, what: &str) {
     for (key, ca) in &a.criteria {
         let cb = &b.criteria[key];
         for (x, y) in [(ca.value, cb.value), (ca.min, cb.min), (ca.max, cb.max)] {
             if let (Some(x), Some(y)) = (x, y) {
-                // Criteria that stay at zero (no L/V above 0.8) compare absolutely.
                 let tol = 0.01 * x.abs().max(1e-9);
-                assert!(
-                    (x - y).abs() <= tol.max(1e-6),
-                    "{key}: {x} at Δt = 1e-4 vs {y} at 5e-5"
-                );
+                assert!((x - y).abs() <= tol.max(1e-6), "{key}: {x} vs {y} ({what})");
             }
         }
+    }
+}
+
+fn with_dt(dt_s: f64) -> Options {
+    Options {
+        dt_s,
+        ..Options::default()
+    }
+}
+
+#[test]
+fn halving_the_time_step_changes_every_criterion_by_less_than_one_percent() {
+    let sc = scenario(20.0, 90.0, 0.8);
+    let (a, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
+    let (b, _) = run(TrackKind::Rigid, sc, with_dt(5e-5));
+    assert_criteria_within_one_percent(&a, &b, "Δt = 1e-4 vs 5e-5");
+}
+
+#[test]
+fn on_the_rigid_track_a_doubled_time_step_keeps_every_criterion_within_one_percent() {
+    // The rigid track's explicit stability limit is ~1.1e-3 s (the ballasted track's, set by the
+    // rail at the sleeper Nyquist wavelength, ~1.1e-4 s), so fast exploration on the rigid track
+    // may use Δt = 2e-4 s (README, Performance). Up to wheel lift the criteria stay converged.
+    for wind in [20.0, 24.0] {
+        let sc = scenario(wind, 90.0, 0.8);
+        let (a, _) = run(TrackKind::Rigid, sc.clone(), Options::default());
+        let (b, _) = run(TrackKind::Rigid, sc, with_dt(2e-4));
+        assert_eq!(b.run.steps * 2, a.run.steps);
+        assert_criteria_within_one_percent(&a, &b, &format!("Δt = 1e-4 vs 2e-4 at {wind} m/s"));
     }
 }
 
