@@ -116,14 +116,12 @@ pub struct BallastParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WindowParams {
-    /// Sleepers in the ring under each bogie (ring length = sleepers × spacing). Default 16
-    /// (9.6 m; the images of a bogie's wheels are 7.1 m away, the rail's deflection basin decays
-    /// within ~2 m), chosen by convergence: against a 64-sleeper ring, the criteria that set B_W
-    /// and B_D (ΔV/V, V_D/V_0, Z_up, y_con) and Prud'homme agree within 0.3 % at 300 km/h, 90°,
-    /// 20–36.5 m/s and at (400 km/h, 90°, 32 m/s), (200, 120°, 40), (350, 60°, 30), (250, 45°, 38),
-    /// and the derailment time within 2 ms. 32 sleepers cost 1.2× as much and agree no better.
-    /// Where wheels land again after lifting, the L/V and normal-force peaks are impacts and
-    /// differ between any two window lengths (README, Limitations).
+    /// Sleepers in the ring under each bogie (ring length = sleepers × spacing). Default 32
+    /// (19.2 m). A 16-sleeper ring would cost 18 % less per run, and against a 64-sleeper ring it
+    /// keeps ΔV/V, V_D/V_0, Z_up, y_con and Prud'homme within 0.3 % at fixed winds. But the waves
+    /// of a wheel landing after lift run round a short ring and come back: on fig13 with 16
+    /// sleepers, the axle-sum and y_con critical speeds fell by 2.7 and 1.9 m/s on average (B_W
+    /// and B_D moved by < 0.14 m/s), so 32 stays (README, Limitations).
     pub sleepers_per_ring: u32,
     /// Highest Fourier harmonic of the rail modes, as a fraction of the sleeper Nyquist harmonic
     /// (1.0: shortest rail wavelength = two sleeper spacings).
