@@ -10,7 +10,8 @@ use crate::BadInput;
 /// Run `xwind compare`.
 pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let path = a.dir.join("boundaries.json");
-    let b = Boundaries::read(&path).map_err(|e| BadInput(format!("{}: {e}", path.display())))?;
+    // The error names the file itself.
+    let b = Boundaries::read(&path).map_err(|e| BadInput(e.to_string()))?;
     let c = Comparison::from_boundaries(&b);
     let md = c.to_markdown();
     println!("{md}");

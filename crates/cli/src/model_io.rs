@@ -32,7 +32,8 @@ fn read_profile_points(path: &Path) -> Result<Vec<[f64; 2]>, String> {
         }
         match (f[0].parse::<f64>(), f[1].parse::<f64>()) {
             (Ok(y), Ok(z)) if y.is_finite() && z.is_finite() => pts.push([y, z]),
-            _ if pts.is_empty() => continue, // a header line
+            // A header line: text before the first numbers (not "nan" or "inf", which parse).
+            (Err(_), _) | (_, Err(_)) if pts.is_empty() => continue,
             _ => {
                 return Err(format!(
                     "{}: line {}: expected two finite numbers (y_mm, z_mm)",
@@ -66,6 +67,22 @@ pub fn load_model(path: Option<&Path>) -> anyhow::Result<Model> {
                 .and_then(|f| f.as_str())
                 .map(str::to_string)
             {
+                let others: Vec<&str> = spec
+                    .as_object()
+                    .into_iter()
+                    .flat_map(|o| o.keys())
+                    .map(String::as_str)
+                    .filter(|k| *k != "file")
+                    .collect();
+                if !others.is_empty() {
+                    return Err(BadInput(format!(
+                        "{}: contact.{key}: a profile file is given as {{\"file\": \"…\"}} alone; \
+                         remove {} (or remove \"file\" to give the points inline)",
+                        path.display(),
+                        others.join(", ")
+                    ))
+                    .into());
+                }
                 let p = base.join(&file);
                 let pts = read_profile_points(&p)
                     .map_err(|e| BadInput(format!("{}: contact.{key}: {e}", path.display())))?;

@@ -27,7 +27,17 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         stop_at_derailment: !a.keep_running,
         ..Options::default()
     };
-    let outcome = simulate(&model, &scenario, &options).map_err(|e| BadInput(e.to_string()))?;
+    if a.out.is_none() {
+        // Checked even when no history is written: a nonsense value is refused, not ignored.
+        Options {
+            history_interval_s: Some(a.history_interval_s),
+            ..options.clone()
+        }
+        .validate()
+        .map_err(|e| BadInput(format!("--history-interval-s: {}", e.message)))?;
+    }
+    let outcome = simulate(&model, &scenario, &options)
+        .map_err(|e| BadInput(in_model_file(&e, a.model.as_deref())))?;
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         if let Some(h) = &outcome.history {
@@ -44,4 +54,22 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The error, prefixed with the model file when it is about a value in the model (not a flag).
+pub fn in_model_file(e: &xwind_solver::InputError, model: Option<&std::path::Path>) -> String {
+    const MODEL_KEYS: [&str; 7] = [
+        "model",
+        "vehicle",
+        "track",
+        "contact",
+        "aero",
+        "criteria",
+        "derailment",
+    ];
+    let section = e.key.split(['.', '[']).next().unwrap_or("");
+    match model {
+        Some(path) if MODEL_KEYS.contains(&section) => format!("{}: {e}", path.display()),
+        _ => e.to_string(),
+    }
 }

@@ -154,9 +154,57 @@ fn bad_input_gives_one_line_and_exit_code_two() {
     });
     let e = bad(&["simulate", "--model", neg.to_str().unwrap()]);
     assert!(
-        e.contains("neg.json") && e.contains("vehicle.carbody.mass_kg") && e.contains("> 0"),
+        e.contains("neg.json") && e.contains("vehicle.carbody.mass_kg") && e.contains("[1e1, 1e6]"),
         "{e}"
     );
+    // A value many decades off (it once reached a failed factorisation: a panic) is refused.
+    let soft = model("soft.json", &|v| {
+        v["track"]["rail"]["young_modulus_pa"] = serde_json::json!(1e-10)
+    });
+    let e = bad(&["simulate", "--model", soft.to_str().unwrap()]);
+    assert!(
+        e.contains("soft.json")
+            && e.contains("track.rail.young_modulus_pa")
+            && e.contains("plausible"),
+        "{e}"
+    );
+    // Errors inside the aerodynamic table and the profiles name the key (no "did not match any
+    // variant of untagged enum").
+    let aero = model("aero.json", &|v| {
+        // The default model file carries the full table.
+        v["aero"]["coefficients"][3]["cy"] = serde_json::json!("abc");
+    });
+    let e = bad(&["simulate", "--model", aero.to_str().unwrap()]);
+    assert!(
+        e.contains("aero.json") && e.contains("coefficients[3].cy") && !e.contains("untagged"),
+        "{e}"
+    );
+    let prof = model("prof.json", &|v| {
+        v["contact"]["wheel_profile"] =
+            serde_json::json!({"name": "w", "points_mm": [], "colour": 1})
+    });
+    let e = bad(&["simulate", "--model", prof.to_str().unwrap()]);
+    assert!(
+        e.contains("contact.wheel_profile") && e.contains("colour") && !e.contains("untagged"),
+        "{e}"
+    );
+    let both = model("both.json", &|v| {
+        v["contact"]["wheel_profile"] = serde_json::json!({"file": "w.csv", "name": "w"})
+    });
+    let e = bad(&["simulate", "--model", both.to_str().unwrap()]);
+    assert!(e.contains("both.json") && e.contains("alone"), "{e}");
+    // A profile file with too few points: the model file and the profile file are both named.
+    std::fs::write(dir.join("short.csv"), "y_mm,z_mm\n0,0\n1,0\n").unwrap();
+    let short = model("short.json", &|v| {
+        v["contact"]["wheel_profile"] = serde_json::json!({"file": "short.csv"})
+    });
+    let e = bad(&["simulate", "--model", short.to_str().unwrap()]);
+    assert!(
+        e.contains("short.json") && e.contains("short.csv") && e.contains("at least"),
+        "{e}"
+    );
+    let e = bad(&["simulate", "--history-interval-s=-1"]);
+    assert!(e.contains("--history-interval-s"), "{e}");
     let unknown = model("unknown.json", &|v| {
         v["vehicle"]["carbody"]["colour"] = serde_json::json!("red")
     });

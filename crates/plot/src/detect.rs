@@ -62,7 +62,15 @@ pub fn plot_dir(dir: &Path) -> Result<Vec<PathBuf>, PlotError> {
     let bpath = dir.join("boundaries.json");
     if bpath.is_file() {
         found = true;
-        let b = Boundaries::read(&bpath).map_err(|e| PlotError::parse(&bpath, e.to_string()))?;
+        let b = Boundaries::read(&bpath).map_err(|e| {
+            // The sweep error names the file itself; keep only what is wrong.
+            let message = match e {
+                xwind_sweep::SweepError::Parse { message, .. } => message,
+                xwind_sweep::SweepError::Io { source, .. } => source.to_string(),
+                other => other.to_string(),
+            };
+            PlotError::parse(&bpath, message)
+        })?;
         let mut prov = Provenance::read_manifest(dir).unwrap_or_default();
         prov.aero_estimate |= b.aero_estimate;
         out.extend(crate::sweep_figs::plot_boundaries(&b, &prov, dir)?);

@@ -95,9 +95,11 @@ fn solve_vehicle(sys: &mut CoupledSystem, q: &mut [f64; N_DOF]) -> Result<f64, S
     if norm < 1.0 {
         Ok(norm)
     } else {
-        Err(format!(
-            "static solve did not converge (residual {norm:.3e})"
-        ))
+        Err(if norm.is_finite() {
+            format!("static solve did not converge (residual {norm:.3e})")
+        } else {
+            String::from("static solve diverged (the residual is not a finite number)")
+        })
     }
 }
 
@@ -120,7 +122,7 @@ pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibriu
         match &sys.track {
             Track::Rigid => break,
             Track::Ballasted(tr) => {
-                let new = tr.static_solution(t0, &sys.rail_loads);
+                let new = tr.static_solution(t0, &sys.rail_loads)?;
                 let full: Vec<f64> = q.iter().copied().chain(new.iter().copied()).collect();
                 let zeros = vec![0.0; full.len()];
                 q_track = new;

@@ -84,6 +84,21 @@ impl Checker {
         }
     }
 
+    /// `value` must be finite and inside `[lo, hi]`, the plausible range of its quantity (wide:
+    /// ~1000× around common values). Values beyond it are typing slips that would make the model
+    /// singular or too stiff for any time step.
+    pub fn plausible(&mut self, name: &str, value: f64, lo: f64, hi: f64) {
+        if !value.is_finite() || value < lo || value > hi {
+            self.fail(
+                name,
+                format!(
+                    "must be a finite number in [{lo:e}, {hi:e}] (the plausible range of this \
+                     quantity), got {value}"
+                ),
+            );
+        }
+    }
+
     /// `value` must be finite (any sign).
     pub fn finite(&mut self, name: &str, value: f64) {
         if !value.is_finite() {

@@ -180,6 +180,18 @@ fn prepare(
     options.validate()?;
     let sys = build_system(model, scenario)?;
     let limit = stability_limit(&sys, model);
+    // NOTE: no time step can integrate a model whose stiffest mode is this fast: some mass,
+    // inertia or stiffness is far outside its physical range (a typing slip of many decades).
+    if limit.is_nan() || limit < 1e-7 {
+        return Err(InputError::new(
+            "model",
+            format!(
+                "the explicit stability limit of this model is {limit:.3e} s (its stiffest mode \
+                 is too fast for any time step): a mass or inertia is far too small, or a \
+                 stiffness far too large; check the values against `xwind model show`"
+            ),
+        ));
+    }
     if options.dt_s > limit {
         return Err(InputError::new(
             "dt_s",
@@ -329,8 +341,16 @@ impl Run {
     fn start(model: &Model, scenario: &Scenario, options: &Options) -> Result<Run, InputError> {
         let mut sys = prepare(model, scenario, options)?;
         sys.contact_scan_interval = u64::from(options.contact_scan_every);
-        let eq = static_equilibrium(&mut sys, 0.0)
-            .map_err(|e| InputError::new("model", format!("no static equilibrium: {e}")))?;
+        let eq = static_equilibrium(&mut sys, 0.0).map_err(|e| {
+            InputError::new(
+                "model",
+                format!(
+                    "no static equilibrium: {e}; the vehicle cannot stand on the track with these \
+                     parameters (a mass, stiffness or geometry value far outside its usual range?); \
+                     check the values against `xwind model show`"
+                ),
+            )
+        })?;
         let p0_flat = eq.wheel_loads;
         let p0 = [
             [p0_flat[0], p0_flat[1]],

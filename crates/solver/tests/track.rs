@@ -71,7 +71,7 @@ fn modal_flexibilities(p: &TrackParams) -> [(f64, f64); 3] {
     DIRS.map(|dir| {
         let mut loads: PerWheel<RailLoad> = [[RailLoad::default(); 2]; 4];
         loads[0][1] = unit_load(dir);
-        let q = tr.static_solution(0.0, &loads);
+        let q = tr.static_solution(0.0, &loads).expect("solvable track");
         let zero = vec![0.0; q.len()];
         let mut m = [[RailMotion::default(); 2]; 4];
         tr.rail_motion(0.0, &q, &zero, &mut m);
@@ -434,7 +434,7 @@ fn moving_load_deflection_oscillates_at_the_sleeper_passing_frequency() {
         fz: 70e3,
         mx: 0.0,
     }; 2]; 4];
-    let q0 = track.static_solution(0.0, &loads);
+    let q0 = track.static_solution(0.0, &loads).expect("solvable track");
     let n = q0.len();
     let mut sys = LoadedTrack { track, loads };
     let dt = 1e-4;
@@ -498,7 +498,7 @@ fn cost_per_step() {
             fz: 70e3,
             mx: 300.0,
         }; 2]; 4];
-        let q = tr.static_solution(0.0, &loads);
+        let q = tr.static_solution(0.0, &loads).expect("solvable track");
         let v = vec![1e-3; q.len()];
         let mut a = vec![0.0; q.len()];
         let mut m = [[RailMotion::default(); 2]; 4];
@@ -649,7 +649,7 @@ fn stiff_contact_springs_stay_stable_at_the_default_step() {
             fz: p0,
             mx: 0.0,
         }; 2]; 4];
-        let qt = track.static_solution(0.0, &loads);
+        let qt = track.static_solution(0.0, &loads).expect("solvable track");
         let mut sys = WheelsOnTrack {
             track,
             k_contact: k,

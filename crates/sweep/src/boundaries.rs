@@ -324,8 +324,84 @@ impl Boundaries {
     }
 
     /// Parse `boundaries.json` text.
+    ///
+    /// Besides the JSON structure this checks what the figures and tables rely on: the schema
+    /// version, a finite wind range, grid indices and values that match the grid, and every wind
+    /// speed finite and inside the range (a hand-edited `1e308` would otherwise hang the contour
+    /// plots or print infinities).
     pub fn from_json(text: &str) -> Result<Boundaries, String> {
-        serde_json::from_str(text).map_err(|e| e.to_string())
+        let b: Boundaries = serde_json::from_str(text).map_err(|e| e.to_string())?;
+        b.check()?;
+        Ok(b)
+    }
+
+    fn check(&self) -> Result<(), String> {
+        if self.schema != BOUNDARIES_SCHEMA {
+            return Err(format!(
+                "schema: '{}' is not supported (this xwind reads '{BOUNDARIES_SCHEMA}')",
+                self.schema
+            ));
+        }
+        let (lo, hi) = (self.wind_speed_ms.min, self.wind_speed_ms.max);
+        if !(lo.is_finite() && hi.is_finite() && lo < hi) {
+            return Err(format!(
+                "wind_speed_ms: min {lo} and max {hi} must be finite with min < max"
+            ));
+        }
+        let wind = |key: &str, v: Option<f64>| match v {
+            Some(u) if !(u.is_finite() && (lo..=hi).contains(&u)) => Err(format!(
+                "{key}: {u} m/s is outside the sweep's wind range [{lo}, {hi}] m/s"
+            )),
+            _ => Ok(()),
+        };
+        let (speeds, angles) = (&self.grid.vehicle_speed_kmh, &self.grid.attack_angle_deg);
+        for (i, p) in self.points.iter().enumerate() {
+            let at = format!("points[{i}]");
+            let on_grid = speeds.get(p.speed_index) == Some(&p.vehicle_speed_kmh)
+                && angles.get(p.angle_index) == Some(&p.attack_angle_deg);
+            if !on_grid {
+                return Err(format!(
+                    "{at}: V_T = {} km/h, α_w = {}° (indices {}, {}) is not a point of the grid",
+                    p.vehicle_speed_kmh, p.attack_angle_deg, p.speed_index, p.angle_index
+                ));
+            }
+            wind(&format!("{at}.b_w_ms"), p.b_w_ms)?;
+            wind(&format!("{at}.b_d_ms"), p.b_d_ms)?;
+            for u in &p.diverged_winds_ms {
+                wind(&format!("{at}.diverged_winds_ms"), Some(*u))?;
+            }
+            for (name, area) in [
+                ("safe_ms", p.areas.safe_ms),
+                ("warning_ms", p.areas.warning_ms),
+                ("derailment_ms", p.areas.derailment_ms),
+            ] {
+                for u in area.into_iter().flatten() {
+                    wind(&format!("{at}.areas.{name}"), Some(u))?;
+                }
+            }
+            for (k, c) in &p.criteria {
+                let key = format!("{at}.criteria.{k}");
+                wind(&format!("{key}.u_cr_ms"), c.u_cr_ms)?;
+                wind(&format!("{key}.lo_ms"), c.lo_ms)?;
+                wind(&format!("{key}.hi_ms"), c.hi_ms)?;
+                wind(&format!("{key}.unknown_at_ms"), c.unknown_at_ms)?;
+            }
+        }
+        let surfaces = self
+            .surfaces
+            .u_cr_ms
+            .iter()
+            .map(|(k, v)| (format!("surfaces.u_cr_ms.{k}"), v))
+            .chain([
+                (String::from("surfaces.b_w_ms"), &self.surfaces.b_w_ms),
+                (String::from("surfaces.b_d_ms"), &self.surfaces.b_d_ms),
+            ]);
+        for (key, rows) in surfaces {
+            for u in rows.iter().flatten() {
+                wind(&key, *u)?;
+            }
+        }
+        Ok(())
     }
 
     /// Read a `boundaries.json` file (for `xwind plot` / `xwind compare`).

@@ -94,6 +94,21 @@ pub enum SweepError {
         /// The reason.
         message: String,
     },
+    /// A grid point's search stopped on an internal error (a bug, not bad input: please report
+    /// it with the sweep file). The other points stop too; every finished run is in the journal.
+    #[error(
+        "internal error in the search of V_T = {vehicle_speed_kmh} km/h, α_w = {attack_angle_deg}°: \
+         {message}. Every finished run is kept in the journal; please report this with the sweep \
+         and model files"
+    )]
+    Internal {
+        /// Vehicle speed of the grid point, km/h.
+        vehicle_speed_kmh: f64,
+        /// Attack angle of the grid point, degrees.
+        attack_angle_deg: f64,
+        /// The panic message.
+        message: String,
+    },
     /// A results file could not be parsed (e.g. `boundaries.json` for `xwind compare`).
     #[error("{path}: {message}")]
     Parse {

@@ -272,7 +272,18 @@ impl Shared<'_> {
                     b = wake.wait(b).unwrap_or_else(|e| e.into_inner());
                 }
             };
-            let result = self.search_point(&points[p], config, range, hints);
+            // NOTE: a panic in one point's search must not leave the other workers waiting for it
+            // (`running` would never drop to zero): it becomes this point's error.
+            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                self.search_point(&points[p], config, range, hints)
+            }))
+            .unwrap_or_else(|payload| {
+                Err(SweepError::Internal {
+                    vehicle_speed_kmh: points[p].vehicle_speed_kmh,
+                    attack_angle_deg: points[p].attack_angle_deg,
+                    message: panic_message(payload.as_ref()),
+                })
+            });
             let mut b = lock();
             b.running -= 1;
             match result {
@@ -326,6 +337,15 @@ impl Shared<'_> {
         }
         Ok(done)
     }
+}
+
+/// The text of a panic payload (`&str` or `String`), or a placeholder.
+fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
+    payload
+        .downcast_ref::<&str>()
+        .map(|s| s.to_string())
+        .or_else(|| payload.downcast_ref::<String>().cloned())
+        .unwrap_or_else(|| String::from("a panic without a message"))
 }
 
 /// Run (or resume) a sweep into `options.out_dir`: journal, then `boundaries.json` (a search) or
@@ -393,7 +413,18 @@ pub fn run_sweep(
             let results = pool.install(|| {
                 runs.par_iter()
                     .with_max_len(1)
-                    .map(|(p, u)| shared.study_run(p, *u))
+                    .map(|(p, u)| {
+                        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+                            shared.study_run(p, *u)
+                        }))
+                        .unwrap_or_else(|payload| {
+                            Err(SweepError::Internal {
+                                vehicle_speed_kmh: p.vehicle_speed_kmh,
+                                attack_angle_deg: p.attack_angle_deg,
+                                message: panic_message(payload.as_ref()),
+                            })
+                        })
+                    })
                     .collect()
             });
             let records = shared.collect(results)?;

@@ -295,7 +295,10 @@ fn parse_journal(
     let n = lines.len();
     for (i, raw) in lines.iter().enumerate() {
         let line_no = i + 1;
-        let last = i + 1 == n;
+        // NOTE: a record is written with its newline in one write, so only a last line without
+        // its newline can be torn (a kill during the write); a complete line that does not parse
+        // is damage, never silently dropped.
+        let last = i + 1 == n && !raw.ends_with(b"\n");
         let line = raw.strip_suffix(b"\n").unwrap_or(raw);
         let line = line.strip_suffix(b"\r").unwrap_or(line);
         let torn = |what: &str| {

@@ -107,3 +107,32 @@ fn comparison_ranks_by_mean_critical_speed() {
     let back: Comparison = serde_json::from_str(&c.to_json()).unwrap();
     assert_eq!(back, c);
 }
+
+#[test]
+fn a_boundaries_file_with_a_wind_outside_the_range_or_another_schema_is_refused() {
+    // A hand-edited 1e308 once made the contour plots run forever and `compare` print infinities.
+    let dir = common::scratch("bad-boundaries");
+    common::run_synthetic(&common::tiny_spec(), &dir, 2).unwrap();
+    let text = common::read(&dir, "boundaries.json");
+    let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let good = Boundaries::from_json(&text);
+    assert!(good.is_ok(), "{:?}", good.err());
+    v["points"][2]["criteria"]["unloading"]["u_cr_ms"] = serde_json::json!(1e308);
+    let e = Boundaries::from_json(&v.to_string()).unwrap_err();
+    assert!(e.contains("points[2].criteria.unloading.u_cr_ms"), "{e}");
+    assert!(e.contains("outside the sweep's wind range"), "{e}");
+    let mut w: serde_json::Value = serde_json::from_str(&text).unwrap();
+    w["schema"] = serde_json::json!("xwind.boundaries/99");
+    let e = Boundaries::from_json(&w.to_string()).unwrap_err();
+    assert!(
+        e.contains("schema") && e.contains("xwind.boundaries/1"),
+        "{e}"
+    );
+    let mut x: serde_json::Value = serde_json::from_str(&text).unwrap();
+    x["points"][0]["speed_index"] = serde_json::json!(99);
+    let e = Boundaries::from_json(&x.to_string()).unwrap_err();
+    assert!(
+        e.contains("points[0]") && e.contains("not a point of the grid"),
+        "{e}"
+    );
+}

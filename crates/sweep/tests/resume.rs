@@ -128,6 +128,31 @@ fn torn_last_line_is_ignored_with_a_warning_and_resumes_identically() {
 }
 
 #[test]
+fn a_complete_last_line_that_does_not_parse_is_damage_and_is_kept() {
+    // Only a line without its newline can be torn by a kill; a complete one that does not parse
+    // (edited, or written by a newer version) must not be dropped and re-simulated silently.
+    let dir = scratch("damaged-last");
+    run_synthetic(&tiny_spec(), &dir, 2).unwrap();
+    let journal = read(&dir, "journal.jsonl");
+    let n = journal.lines().count();
+    let edited =
+        journal.trim_end().strip_suffix('}').unwrap().to_string() + ",\"future_field\":1}\n";
+    std::fs::write(dir.join("journal.jsonl"), &edited).unwrap();
+    std::fs::remove_file(dir.join("boundaries.json")).unwrap();
+    let err = run_synthetic(&tiny_spec(), &dir, 1).unwrap_err();
+    assert!(
+        matches!(err, SweepError::JournalCorrupt { line, .. } if line == n),
+        "{err}"
+    );
+    assert!(err.to_string().contains("--fresh"), "{err}");
+    assert_eq!(
+        read(&dir, "journal.jsonl"),
+        edited,
+        "the journal is left as it was"
+    );
+}
+
+#[test]
 fn a_torn_header_alone_starts_a_new_journal() {
     let dir = scratch("torn-header");
     std::fs::write(dir.join("journal.jsonl"), "{\"journal\":\"xwind-sw").unwrap();
@@ -305,4 +330,55 @@ fn manifest_records_sources_estimate_threads_and_version() {
     let header: serde_json::Value =
         serde_json::from_str(read(&dir, "journal.jsonl").lines().next().unwrap()).unwrap();
     assert_eq!(header["config_hash"], m["config_hash"]);
+}
+
+/// The synthetic simulator, except that every run of one grid point panics (a bug stand-in).
+struct PanicsAt {
+    point: usize,
+    inner: SyntheticSimulator,
+}
+
+impl xwind_sweep::Simulator for PanicsAt {
+    fn run(
+        &self,
+        point: &xwind_sweep::GridPoint,
+        wind_ms: f64,
+        stop: xwind_solver::StopWhen,
+    ) -> Result<xwind_sweep::RunRecord, xwind_solver::InputError> {
+        assert!(
+            point.index != self.point,
+            "synthetic bug at point {}",
+            self.point
+        );
+        self.inner.run(point, wind_ms, stop)
+    }
+}
+
+#[test]
+fn a_panic_in_one_points_search_stops_the_sweep_with_an_error_instead_of_hanging() {
+    // Two workers: before the fix the other worker waited forever for the panicked point.
+    let dir = scratch("panic");
+    let out = dir.to_path_buf();
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let sim = PanicsAt {
+            point: 3,
+            inner: SyntheticSimulator::default(),
+        };
+        let r = run_sweep(&tiny_spec(), &sim, &options(&out, 2), &NoObserver);
+        let _ = tx.send(
+            r.map(|_| ())
+                .map_err(|e| (e.to_string(), matches!(e, SweepError::Internal { .. }))),
+        );
+    });
+    let result = rx
+        .recv_timeout(std::time::Duration::from_secs(120))
+        .expect("the sweep returns instead of hanging");
+    let (message, internal) = result.expect_err("a panicked point fails the sweep");
+    assert!(internal, "{message}");
+    assert!(message.contains("synthetic bug at point 3"), "{message}");
+    assert!(message.contains("journal"), "{message}");
+    assert!(!dir.join("boundaries.json").exists());
+    // The runs finished before the panic are journaled.
+    assert!(read(&dir, "journal.jsonl").lines().count() > 1);
 }

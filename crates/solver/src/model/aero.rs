@@ -53,8 +53,8 @@ impl AeroParams {
     /// Validate every field, naming the key and the allowed range.
     pub fn check(&self, c: &mut Checker) {
         c.range("air_density_kg_m3", self.air_density_kg_m3, 0.5, 2.0);
-        c.positive("reference_area_m2", self.reference_area_m2);
-        c.positive("reference_height_m", self.reference_height_m);
+        c.plausible("reference_area_m2", self.reference_area_m2, 0.1, 1e3);
+        c.plausible("reference_height_m", self.reference_height_m, 0.1, 100.0);
         c.range(
             "moment_reference_height_m",
             self.moment_reference_height_m,
@@ -80,6 +80,17 @@ impl AeroParams {
                     "all values must be finite numbers",
                 );
                 return;
+            }
+            // NOTE: car-body coefficients are of order 1 (the ICE2 estimate peaks at C_y = 5.2);
+            // beyond ±20 a value is a slip (a missing decimal point), not a vehicle.
+            for (name, v) in [
+                ("cy", r.cy),
+                ("cz", r.cz),
+                ("cmx", r.cmx),
+                ("cmy", r.cmy),
+                ("cmz", r.cmz),
+            ] {
+                c.range(&format!("coefficients[{i}].{name}"), v, -20.0, 20.0);
             }
         }
         if t[0].beta_deg != 0.0 {

@@ -6,7 +6,7 @@ use crate::error::Checker;
 
 /// A wheel or rail profile: a built-in name, or points given inline (two columns, mm), or a file
 /// (the command line reads files and turns them into points before the solver sees the model).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum ProfileSpec {
     /// A built-in profile: wheels `LMA`, `S1002`; rails `CHN60`, `60E1`.
@@ -23,6 +23,47 @@ pub enum ProfileSpec {
         /// `[[y_mm, z_mm], …]` in the built-in profile's conventions.
         points_mm: Vec<[f64; 2]>,
     },
+}
+
+// NOTE: by hand rather than `untagged`, for errors that say which form was expected and which
+// key is wrong, and so that unknown keys are refused as everywhere else in the model.
+impl<'de> Deserialize<'de> for ProfileSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct FileForm {
+            file: String,
+        }
+        #[derive(Deserialize)]
+        #[serde(deny_unknown_fields)]
+        struct PointsForm {
+            name: String,
+            points_mm: Vec<[f64; 2]>,
+        }
+        match serde_json::Value::deserialize(d)? {
+            serde_json::Value::String(name) => Ok(ProfileSpec::Builtin(name)),
+            v @ serde_json::Value::Object(_) if v.get("file").is_some() => {
+                super::from_value_with_path::<FileForm>(v)
+                    .map(|f| ProfileSpec::File { file: f.file })
+                    .map_err(|e| D::Error::custom(format!("a profile file {{\"file\": …}}: {e}")))
+            }
+            v @ serde_json::Value::Object(_) => super::from_value_with_path::<PointsForm>(v)
+                .map(|p| ProfileSpec::Points {
+                    name: p.name,
+                    points_mm: p.points_mm,
+                })
+                .map_err(|e| {
+                    D::Error::custom(format!(
+                        "profile points {{\"name\": …, \"points_mm\": [[y, z], …]}}: {e}"
+                    ))
+                }),
+            other => Err(D::Error::custom(format!(
+                "expected a built-in profile name (wheels LMA, S1002; rails CHN60, 60E1), \
+                 {{\"file\": \"…\"}} or {{\"name\": …, \"points_mm\": [[y, z], …]}}, got {other}"
+            ))),
+        }
+    }
 }
 
 impl ProfileSpec {

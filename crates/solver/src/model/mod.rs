@@ -22,13 +22,46 @@ pub use vehicle::VehicleParams;
 use crate::error::{Checker, InputError};
 
 /// Aerodynamic coefficients: a built-in set by name (`ice2-estimate`) or a full table.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum AeroSpec {
     /// Built-in coefficient set: `ice2-estimate`.
     Builtin(String),
     /// A full coefficient table with its normalisation.
     Table(AeroParams),
+}
+
+// NOTE: by hand rather than `untagged`: an untagged enum reports only "data did not match any
+// variant"; this one says which form was expected and which key inside the table is wrong.
+impl<'de> Deserialize<'de> for AeroSpec {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        match serde_json::Value::deserialize(d)? {
+            serde_json::Value::String(name) => Ok(AeroSpec::Builtin(name)),
+            v @ serde_json::Value::Object(_) => from_value_with_path(v)
+                .map(AeroSpec::Table)
+                .map_err(D::Error::custom),
+            other => Err(D::Error::custom(format!(
+                "expected the name of a built-in coefficient set (\"ice2-estimate\") or a \
+                 coefficient table object (as printed by `xwind model show`), got {other}"
+            ))),
+        }
+    }
+}
+
+/// Deserialise `value` as `T`; an error names the key inside `value` (`coefficients[3].cy: …`).
+pub(crate) fn from_value_with_path<T: serde::de::DeserializeOwned>(
+    value: serde_json::Value,
+) -> Result<T, String> {
+    serde_path_to_error::deserialize(value).map_err(|e| {
+        let path = e.path().to_string();
+        let inner = e.into_inner();
+        if path == "." {
+            inner.to_string()
+        } else {
+            format!("{path}: {inner}")
+        }
+    })
 }
 
 /// The raw model as read from JSON (all sections required; use `xwind model show` for a complete

@@ -167,14 +167,19 @@ impl TrackParams {
         c.range("rail_cant", self.rail_cant, 0.0, 0.1);
         c.scope("rail", |c| {
             let r = &self.rail;
-            c.positive("young_modulus_pa", r.young_modulus_pa);
-            c.positive("shear_modulus_pa", r.shear_modulus_pa);
-            c.positive("density_kg_m3", r.density_kg_m3);
-            c.positive("area_m2", r.area_m2);
-            c.positive("i_vertical_m4", r.i_vertical_m4);
-            c.positive("i_lateral_m4", r.i_lateral_m4);
-            c.positive("i_polar_m4", r.i_polar_m4);
-            c.positive("torsional_stiffness_nm2", r.torsional_stiffness_nm2);
+            c.plausible("young_modulus_pa", r.young_modulus_pa, 1e9, 1e13);
+            c.plausible("shear_modulus_pa", r.shear_modulus_pa, 1e9, 1e13);
+            c.plausible("density_kg_m3", r.density_kg_m3, 1e3, 3e4);
+            c.plausible("area_m2", r.area_m2, 1e-4, 0.1);
+            c.plausible("i_vertical_m4", r.i_vertical_m4, 1e-8, 1e-2);
+            c.plausible("i_lateral_m4", r.i_lateral_m4, 1e-8, 1e-2);
+            c.plausible("i_polar_m4", r.i_polar_m4, 1e-8, 1e-2);
+            c.plausible(
+                "torsional_stiffness_nm2",
+                r.torsional_stiffness_nm2,
+                1e2,
+                1e9,
+            );
             c.range(
                 "shear_coefficient_vertical",
                 r.shear_coefficient_vertical,
@@ -203,16 +208,16 @@ impl TrackParams {
         });
         c.scope("fastener", |c| {
             let f = &self.fastener;
-            c.positive("kv_n_per_m", f.kv_n_per_m);
-            c.non_negative("cv_ns_per_m", f.cv_ns_per_m);
-            c.positive("kh_n_per_m", f.kh_n_per_m);
-            c.non_negative("ch_ns_per_m", f.ch_ns_per_m);
+            c.plausible("kv_n_per_m", f.kv_n_per_m, 1e5, 1e11);
+            c.plausible("cv_ns_per_m", f.cv_ns_per_m, 0.0, 1e8);
+            c.plausible("kh_n_per_m", f.kh_n_per_m, 1e5, 1e11);
+            c.plausible("ch_ns_per_m", f.ch_ns_per_m, 0.0, 1e8);
         });
         c.scope("sleeper", |c| {
             let s = &self.sleeper;
             c.range("spacing_m", s.spacing_m, 0.3, 1.0);
-            c.positive("mass_kg", s.mass_kg);
-            c.positive("roll_inertia_kgm2", s.roll_inertia_kgm2);
+            c.plausible("mass_kg", s.mass_kg, 1.0, 1e5);
+            c.plausible("roll_inertia_kgm2", s.roll_inertia_kgm2, 0.1, 1e5);
             c.range(
                 "ballast_half_distance_m",
                 s.ballast_half_distance_m,
@@ -220,18 +225,18 @@ impl TrackParams {
                 1.5,
             );
             c.range("half_height_m", s.half_height_m, 0.0, 0.3);
-            c.positive("lateral_kh_n_per_m", s.lateral_kh_n_per_m);
-            c.non_negative("lateral_ch_ns_per_m", s.lateral_ch_ns_per_m);
+            c.plausible("lateral_kh_n_per_m", s.lateral_kh_n_per_m, 1e5, 1e11);
+            c.plausible("lateral_ch_ns_per_m", s.lateral_ch_ns_per_m, 0.0, 1e8);
         });
         c.scope("ballast", |c| {
             let b = &self.ballast;
-            c.positive("mass_kg", b.mass_kg);
-            c.positive("kv_n_per_m", b.kv_n_per_m);
-            c.non_negative("cv_ns_per_m", b.cv_ns_per_m);
-            c.non_negative("shear_k_n_per_m", b.shear_k_n_per_m);
-            c.non_negative("shear_c_ns_per_m", b.shear_c_ns_per_m);
-            c.positive("subgrade_k_n_per_m", b.subgrade_k_n_per_m);
-            c.non_negative("subgrade_c_ns_per_m", b.subgrade_c_ns_per_m);
+            c.plausible("mass_kg", b.mass_kg, 1.0, 1e5);
+            c.plausible("kv_n_per_m", b.kv_n_per_m, 1e5, 1e11);
+            c.plausible("cv_ns_per_m", b.cv_ns_per_m, 0.0, 1e8);
+            c.plausible("shear_k_n_per_m", b.shear_k_n_per_m, 0.0, 1e11);
+            c.plausible("shear_c_ns_per_m", b.shear_c_ns_per_m, 0.0, 1e8);
+            c.plausible("subgrade_k_n_per_m", b.subgrade_k_n_per_m, 1e5, 1e11);
+            c.plausible("subgrade_c_ns_per_m", b.subgrade_c_ns_per_m, 0.0, 1e8);
         });
         c.scope("window", |c| {
             let w = &self.window;

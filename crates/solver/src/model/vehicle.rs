@@ -27,10 +27,10 @@ pub struct BodyParams {
 
 impl BodyParams {
     fn check(&self, c: &mut Checker) {
-        c.positive("mass_kg", self.mass_kg);
-        c.positive("roll_inertia_kgm2", self.roll_inertia_kgm2);
-        c.positive("pitch_inertia_kgm2", self.pitch_inertia_kgm2);
-        c.positive("yaw_inertia_kgm2", self.yaw_inertia_kgm2);
+        c.plausible("mass_kg", self.mass_kg, 10.0, 1e6);
+        c.plausible("roll_inertia_kgm2", self.roll_inertia_kgm2, 0.1, 1e8);
+        c.plausible("pitch_inertia_kgm2", self.pitch_inertia_kgm2, 0.1, 1e8);
+        c.plausible("yaw_inertia_kgm2", self.yaw_inertia_kgm2, 0.1, 1e8);
         c.range("cog_height_m", self.cog_height_m, 0.0, 6.0);
     }
 }
@@ -50,9 +50,9 @@ pub struct BilinearDamping {
 
 impl BilinearDamping {
     fn check(&self, c: &mut Checker) {
-        c.positive("c1_ns_per_m", self.c1_ns_per_m);
-        c.positive("knee_velocity_ms", self.knee_velocity_ms);
-        c.positive("c2_ns_per_m", self.c2_ns_per_m);
+        c.plausible("c1_ns_per_m", self.c1_ns_per_m, 1.0, 1e9);
+        c.plausible("knee_velocity_ms", self.knee_velocity_ms, 1e-5, 10.0);
+        c.plausible("c2_ns_per_m", self.c2_ns_per_m, 1.0, 1e9);
     }
 }
 
@@ -68,7 +68,12 @@ pub struct SeriesDamper {
 
 impl SeriesDamper {
     fn check(&self, c: &mut Checker) {
-        c.positive("series_stiffness_n_per_m", self.series_stiffness_n_per_m);
+        c.plausible(
+            "series_stiffness_n_per_m",
+            self.series_stiffness_n_per_m,
+            1e3,
+            1e11,
+        );
         c.scope("damping", |c| self.damping.check(c));
     }
 }
@@ -247,12 +252,12 @@ impl VehicleParams {
             let p = &self.primary;
             c.range("spring_half_span_m", p.spring_half_span_m, 0.3, 1.5);
             c.range("spring_height_m", p.spring_height_m, 0.0, 2.0);
-            c.positive("kx_n_per_m", p.kx_n_per_m);
-            c.positive("ky_n_per_m", p.ky_n_per_m);
-            c.positive("kz_n_per_m", p.kz_n_per_m);
-            c.non_negative("cz_ns_per_m", p.cz_ns_per_m);
-            c.non_negative("node_kx_n_per_m", p.node_kx_n_per_m);
-            c.non_negative("node_ky_n_per_m", p.node_ky_n_per_m);
+            c.plausible("kx_n_per_m", p.kx_n_per_m, 1e2, 1e11);
+            c.plausible("ky_n_per_m", p.ky_n_per_m, 1e2, 1e11);
+            c.plausible("kz_n_per_m", p.kz_n_per_m, 1e2, 1e11);
+            c.plausible("cz_ns_per_m", p.cz_ns_per_m, 0.0, 1e8);
+            c.plausible("node_kx_n_per_m", p.node_kx_n_per_m, 0.0, 1e11);
+            c.plausible("node_ky_n_per_m", p.node_ky_n_per_m, 0.0, 1e11);
             c.range("node_longitudinal_m", p.node_longitudinal_m, 0.0, 3.0);
             c.range("damper_longitudinal_m", p.damper_longitudinal_m, 0.0, 3.0);
             c.range("damper_half_span_m", p.damper_half_span_m, 0.3, 1.5);
@@ -279,10 +284,10 @@ impl VehicleParams {
                     "must not be above secondary.air_spring_top_height_m",
                 );
             }
-            c.positive("kx_n_per_m", s.kx_n_per_m);
-            c.positive("ky_n_per_m", s.ky_n_per_m);
-            c.positive("kz_n_per_m", s.kz_n_per_m);
-            c.non_negative("cz_ns_per_m", s.cz_ns_per_m);
+            c.plausible("kx_n_per_m", s.kx_n_per_m, 1e2, 1e11);
+            c.plausible("ky_n_per_m", s.ky_n_per_m, 1e2, 1e11);
+            c.plausible("kz_n_per_m", s.kz_n_per_m, 1e2, 1e11);
+            c.plausible("cz_ns_per_m", s.cz_ns_per_m, 0.0, 1e8);
             if s.lateral_dampers_per_bogie > 8 {
                 c.fail("lateral_dampers_per_bogie", "must be in 0..=8");
             }
@@ -308,7 +313,12 @@ impl VehicleParams {
             c.range("antiyaw_half_span_m", s.antiyaw_half_span_m, 0.3, 1.6);
             c.range("antiyaw_height_m", s.antiyaw_height_m, 0.0, 3.0);
             c.scope("antiyaw_damper", |c| s.antiyaw_damper.check(c));
-            c.non_negative("traction_rod_kx_n_per_m", s.traction_rod_kx_n_per_m);
+            c.plausible(
+                "traction_rod_kx_n_per_m",
+                s.traction_rod_kx_n_per_m,
+                0.0,
+                1e11,
+            );
             c.range(
                 "traction_rod_bogie_height_m",
                 s.traction_rod_bogie_height_m,
@@ -321,7 +331,12 @@ impl VehicleParams {
                 0.0,
                 3.0,
             );
-            c.non_negative("anti_roll_bar_nm_per_rad", s.anti_roll_bar_nm_per_rad);
+            c.plausible(
+                "anti_roll_bar_nm_per_rad",
+                s.anti_roll_bar_nm_per_rad,
+                0.0,
+                1e10,
+            );
             c.scope("lateral_bump_stop", |c| {
                 let b = &s.lateral_bump_stop;
                 c.range("height_m", b.height_m, 0.0, 3.0);

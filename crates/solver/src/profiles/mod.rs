@@ -116,8 +116,8 @@ pub fn wheel_profile(spec: &ProfileSpec) -> Result<WheelProfile, InputError> {
             }
         },
         ProfileSpec::Points { name, points_mm } => {
-            let pts = check_points(WHEEL_KEY, points_mm)?;
-            wheel_from_points(name, &pts)?
+            let pts = check_points(WHEEL_KEY, points_mm).map_err(|e| naming(e, name))?;
+            wheel_from_points(name, &pts).map_err(|e| naming(e, name))?
         }
         ProfileSpec::File { file } => return Err(file_refused(WHEEL_KEY, file)),
     };
@@ -183,7 +183,7 @@ pub fn rail_profile(
             place(&label, &RailHead::new(&arcs))
         }
         ProfileSpec::Points { name, points_mm } => {
-            let pts = check_points(RAIL_KEY, points_mm)?;
+            let pts = check_points(RAIL_KEY, points_mm).map_err(|e| naming(e, name))?;
             let curve = SmoothedCurve::new(&pts, SMOOTHING_LENGTH_MM * 1e-3);
             place(name, &curve)
         }
@@ -196,6 +196,11 @@ fn file_refused(key: &str, file: &str) -> InputError {
         key,
         format!("profile file {file:?} must be read by the caller (the command line turns files into {{\"name\", \"points_mm\"}}); the solver accepts built-in names or points"),
     )
+}
+
+/// `e` with the profile's name (a file name when the command line read it) in the message.
+fn naming(e: InputError, name: &str) -> InputError {
+    InputError::new(e.key, format!("profile {name:?}: {}", e.message))
 }
 
 /// Validate user points (mm) and return them in m, ordered by increasing y.

@@ -738,7 +738,10 @@ impl BallastedTrack {
 
     /// Static state q (v = 0) in equilibrium with the given wheel loads at the wheel positions at
     /// time t (direct solve, block by block).
-    pub fn static_solution(&self, t: f64, loads: &PerWheel<RailLoad>) -> Vec<f64> {
+    ///
+    /// Errors when a block's stiffness matrix cannot be factorised (a track stiffness so small
+    /// that the track cannot carry a load).
+    pub fn static_solution(&self, t: f64, loads: &PerWheel<RailLoad>) -> Result<Vec<f64>, String> {
         let mut q = vec![0.0; self.n_dof()];
         let f = self.wheel_generalised_forces(t, loads);
         for ring in 0..2 {
@@ -753,13 +756,18 @@ impl BallastedTrack {
                     .clone()
                     .lu()
                     .solve(&rhs)
-                    .expect("track block stiffness is positive definite");
+                    .filter(|x| x.iter().all(|v| v.is_finite()))
+                    .ok_or_else(|| {
+                        String::from(
+                            "the track cannot carry the wheel loads: its static stiffness is                              singular (check the stiffnesses and section properties under                              track.rail, track.fastener, track.sleeper and track.ballast)",
+                        )
+                    })?;
                 for (k, &i) in b.dofs.iter().enumerate() {
                     q[base + i] = x[k];
                 }
             }
         }
-        q
+        Ok(q)
     }
 
     /// Effective angular frequency for the explicit stability limit Δt < 2/ω, rad/s: the largest
@@ -1607,7 +1615,7 @@ mod tests {
         let mut rng = Lcg(3);
         let loads = random_loads(&mut rng);
         let t = 0.0071;
-        let q = tr.static_solution(t, &loads);
+        let q = tr.static_solution(t, &loads).expect("solvable track");
         let zero = vec![0.0; q.len()];
         let mut a = vec![0.0; q.len()];
         tr.accelerations(t, &q, &zero, &loads, &mut a);
@@ -1718,7 +1726,7 @@ mod tests {
             }; 2];
         }
         let t = 0.0;
-        let q = tr.static_solution(t, &loads);
+        let q = tr.static_solution(t, &loads).expect("solvable track");
         let mut tr2 = tr.clone();
         let zero = vec![0.0; q.len()];
         let mut m = [[RailMotion::default(); 2]; 4];
@@ -1738,7 +1746,7 @@ mod tests {
         // (through the lateral pad at the foot) moves sideways. This coupling is physical.
         let mut one = [[RailLoad::default(); 2]; 4];
         one[0][1].fz = 7e4;
-        let q = tr.static_solution(t, &one);
+        let q = tr.static_solution(t, &one).expect("solvable track");
         tr2.rail_motion(t, &q, &zero, &mut m);
         assert!(m[0][1].roll.abs() > 1e-7, "roll {}", m[0][1].roll);
         assert!(m[0][1].y.abs() > 1e-9, "lateral {}", m[0][1].y);
@@ -1757,10 +1765,10 @@ mod tests {
         la[0][0].fy = 1.0;
         let mut lb = [[RailLoad::default(); 2]; 4];
         lb[1][1].fz = 1.0;
-        let qa = tr.static_solution(t, &la);
+        let qa = tr.static_solution(t, &la).expect("solvable track");
         tr.rail_motion(t, &qa, &zero, &mut m);
         let ab = m[1][1].z;
-        let qb = tr.static_solution(t, &lb);
+        let qb = tr.static_solution(t, &lb).expect("solvable track");
         tr.rail_motion(t, &qb, &zero, &mut m);
         let ba = m[0][0].y;
         assert!(ab.abs() > 1e-16, "coupling {ab}");
