@@ -45,6 +45,41 @@ fn doubling_the_window_or_the_rail_modes_changes_the_peaks_by_less_than_one_perc
 }
 
 #[test]
+fn after_wheels_lift_and_land_the_l_v_peaks_do_not_depend_on_the_window() {
+    // 33 m/s at 300 km/h, 90°: the windward wheels rise 42 mm and land again. In a ring of 32
+    // sleepers (19.2 m) the axle-sum L/V peaked at 1.35 late in the run (3.08 s); with 64 and 128
+    // sleepers at 0.715, before the wheels lift (0.64 s). The default window must be long enough
+    // for this regime too (SPEC §3.2: results within 1 % of a longer window).
+    let run = |m: &Model| {
+        simulate(m, &scenario(33.0, 3.0), &Options::default())
+            .unwrap()
+            .summary
+    };
+    let base = Model::default_model();
+    let mut wide = base.clone();
+    wide.track.window.sleepers_per_ring *= 2;
+    let (a, b) = (run(&base), run(&wide));
+    assert!(
+        a.criteria["wheel_rise"].value.unwrap() > 30.0,
+        "the wheels lift"
+    );
+    for key in [
+        "axle_sum",
+        "bogie_side",
+        "unloading",
+        "overturning",
+        "wheel_rise",
+    ] {
+        let (x, y) = (
+            a.criteria[key].value.unwrap(),
+            b.criteria[key].value.unwrap(),
+        );
+        println!("{key}: {x:.4} (default window) vs {y:.4} (doubled)");
+        assert!((x - y).abs() <= 0.01 * y.abs(), "{key}: {x} vs {y}");
+    }
+}
+
+#[test]
 fn wheel_loads_ripple_at_the_sleeper_passing_frequency() {
     // No wind, 300 km/h over sleepers 0.6 m apart: V/s = 138.9 Hz. The dominant frequency of a
     // wheel load between 20 and 1000 Hz (discrete Fourier transform of 0.8 s) must be V/s.

@@ -116,12 +116,13 @@ pub struct BallastParams {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct WindowParams {
-    /// Sleepers in the ring under each bogie (ring length = sleepers × spacing). Default 32
-    /// (19.2 m). A 16-sleeper ring would cost 18 % less per run, and against a 64-sleeper ring it
-    /// keeps ΔV/V, V_D/V_0, Z_up, y_con and Prud'homme within 0.3 % at fixed winds. But the waves
-    /// of a wheel landing after lift run round a short ring and come back: on fig13 with 16
-    /// sleepers, the axle-sum and y_con critical speeds fell by 2.7 and 1.9 m/s on average (B_W
-    /// and B_D moved by < 0.14 m/s), so 32 stays (README, Limitations).
+    /// Sleepers in the ring under each bogie (ring length = sleepers × spacing). Default 64
+    /// (38.4 m), chosen by convergence in the regime where wheels lift and land again: at
+    /// 300 km/h, 90°, 33 and 35 m/s the axle-sum L/V peaks at 4.06 / 5.03 with 16 sleepers,
+    /// 1.35 / 3.14 with 32, 0.715 / 0.741 with both 64 and 128 (a short ring gives late,
+    /// spurious peaks after the landings). Against 32 sleepers, fig12a's axle-sum critical
+    /// speeds rise by 2.2 m/s and y_con's mostly move above B_D, while B_W, B_D and the other
+    /// criteria move by < 0.1 m/s. Without wheel lift 16 sleepers would already do (0.3 %).
     pub sleepers_per_ring: u32,
     /// Highest Fourier harmonic of the rail modes, as a fraction of the sleeper Nyquist harmonic
     /// (1.0: shortest rail wavelength = two sleeper spacings).
