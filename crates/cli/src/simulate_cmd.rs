@@ -31,7 +31,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         // Checked even when no history is written: a nonsense value is refused, not ignored.
         Options {
             history_interval_s: Some(a.history_interval_s),
-            ..options.clone()
+            ..Options::default()
         }
         .validate()
         .map_err(|e| BadInput(format!("--history-interval-s: {}", e.message)))?;

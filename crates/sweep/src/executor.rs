@@ -274,15 +274,8 @@ impl Shared<'_> {
             };
             // NOTE: a panic in one point's search must not leave the other workers waiting for it
             // (`running` would never drop to zero): it becomes this point's error.
-            let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            let result = guarded(&points[p], || {
                 self.search_point(&points[p], config, range, hints)
-            }))
-            .unwrap_or_else(|payload| {
-                Err(SweepError::Internal {
-                    vehicle_speed_kmh: points[p].vehicle_speed_kmh,
-                    attack_angle_deg: points[p].attack_angle_deg,
-                    message: panic_message(payload.as_ref()),
-                })
             });
             let mut b = lock();
             b.running -= 1;
@@ -339,13 +332,24 @@ impl Shared<'_> {
     }
 }
 
-/// The text of a panic payload (`&str` or `String`), or a placeholder.
-fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
-    payload
-        .downcast_ref::<&str>()
-        .map(|s| s.to_string())
-        .or_else(|| payload.downcast_ref::<String>().cloned())
-        .unwrap_or_else(|| String::from("a panic without a message"))
+/// `work` for `point`, with a panic (a bug) turned into [`SweepError::Internal`] naming the point,
+/// so that the other workers and the journal carry on to a clean stop.
+fn guarded<T>(
+    point: &GridPoint,
+    work: impl FnOnce() -> Result<T, SweepError>,
+) -> Result<T, SweepError> {
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(work)).unwrap_or_else(|payload| {
+        let message = payload
+            .downcast_ref::<&str>()
+            .map(|s| s.to_string())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| String::from("a panic without a message"));
+        Err(SweepError::Internal {
+            vehicle_speed_kmh: point.vehicle_speed_kmh,
+            attack_angle_deg: point.attack_angle_deg,
+            message,
+        })
+    })
 }
 
 /// Run (or resume) a sweep into `options.out_dir`: journal, then `boundaries.json` (a search) or
@@ -413,18 +417,7 @@ pub fn run_sweep(
             let results = pool.install(|| {
                 runs.par_iter()
                     .with_max_len(1)
-                    .map(|(p, u)| {
-                        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                            shared.study_run(p, *u)
-                        }))
-                        .unwrap_or_else(|payload| {
-                            Err(SweepError::Internal {
-                                vehicle_speed_kmh: p.vehicle_speed_kmh,
-                                attack_angle_deg: p.attack_angle_deg,
-                                message: panic_message(payload.as_ref()),
-                            })
-                        })
-                    })
+                    .map(|(p, u)| guarded(p, || shared.study_run(p, *u)))
                     .collect()
             });
             let records = shared.collect(results)?;

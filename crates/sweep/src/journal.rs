@@ -298,7 +298,7 @@ fn parse_journal(
         // NOTE: a record is written with its newline in one write, so only a last line without
         // its newline can be torn (a kill during the write); a complete line that does not parse
         // is damage, never silently dropped.
-        let last = i + 1 == n && !raw.ends_with(b"\n");
+        let unfinished = i + 1 == n && !raw.ends_with(b"\n");
         let line = raw.strip_suffix(b"\n").unwrap_or(raw);
         let line = line.strip_suffix(b"\r").unwrap_or(line);
         let torn = |what: &str| {
@@ -318,7 +318,7 @@ fn parse_journal(
                         });
                     }
                 }
-                Err(e) if last => {
+                Err(e) if unfinished => {
                     warnings.push(torn(&format!("journal header: {e}")));
                     return Ok(Loaded {
                         replay,
@@ -356,7 +356,7 @@ fn parse_journal(
                         .entry((rec.point, rec.wind_ms.to_bits()))
                         .or_insert_with(|| rec.run_record());
                 }
-                Err(e) if last => {
+                Err(e) if unfinished => {
                     warnings.push(torn(&e.to_string()));
                     break;
                 }
