@@ -49,10 +49,27 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             let bad = e.downcast_ref::<BadInput>().is_some();
-            eprintln!("xwind: {}", format!("{e:#}").replace('\n', " "));
+            eprintln!("xwind: {}", one_line(&e));
             ExitCode::from(if bad { 2 } else { 1 })
         }
     }
+}
+
+/// The error and its causes on one line, each cause once: errors that already print their
+/// source (an I/O error after its path) are not followed by it again.
+fn one_line(e: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in e.chain() {
+        let c = cause.to_string();
+        if text.contains(&c) {
+            continue;
+        }
+        if !text.is_empty() {
+            text.push_str(": ");
+        }
+        text.push_str(&c);
+    }
+    text.replace('\n', " ")
 }
 
 fn run(cli: args::Cli) -> anyhow::Result<()> {
