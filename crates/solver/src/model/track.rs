@@ -122,7 +122,9 @@ pub struct WindowParams {
     /// 1.35 / 3.14 with 32, 0.715 / 0.741 with both 64 and 128 (a short ring gives late,
     /// spurious peaks after the landings). Against 32 sleepers, fig12a's axle-sum critical
     /// speeds rise by 2.2 m/s and y_con's mostly move above B_D, while B_W, B_D and the other
-    /// criteria move by < 0.1 m/s. Without wheel lift 16 sleepers would already do (0.3 %).
+    /// criteria move by < 0.1 m/s; against 128 (fig12a, fig12b) every critical speed agrees within
+    /// 0.1 m/s, except the axle sum, reached 0.06–0.3 m/s below B_D with 64 and only at derailment
+    /// with 128. Without wheel lift 16 sleepers would already do (0.3 %).
     pub sleepers_per_ring: u32,
     /// Highest Fourier harmonic of the rail modes, as a fraction of the sleeper Nyquist harmonic
     /// (1.0: shortest rail wavelength = two sleeper spacings).
