@@ -63,13 +63,9 @@ fn after_wheels_lift_and_land_the_l_v_peaks_do_not_depend_on_the_window() {
         a.criteria["wheel_rise"].value.unwrap() > 30.0,
         "the wheels lift"
     );
-    for key in [
-        "axle_sum",
-        "bogie_side",
-        "unloading",
-        "overturning",
-        "wheel_rise",
-    ] {
+    // ΔV/V and V_D/V_0 are saturated at 1 here (the wheels have lifted), so they would compare
+    // trivially; Prud'homme is the load-side criterion that still varies.
+    for key in ["axle_sum", "bogie_side", "prudhomme", "wheel_rise"] {
         let (x, y) = (
             a.criteria[key].value.unwrap(),
             b.criteria[key].value.unwrap(),
