@@ -1,0 +1,140 @@
+//! Golden regression baseline (OpenFAST-style): the default runs, compared bit for bit with the
+//! outputs stored in `tests/golden/`. The solver and the search are deterministic, so any change of
+//! any printed digit is a change of behaviour. A deliberate physics change updates the baseline in a
+//! commit of its own that says why: `XWIND_BLESS=1 cargo test --release --test golden` rewrites the
+//! files.
+//!
+//! Compared: `simulate --json` at 300 km/h, 90°, 20 and 35 m/s on the rigid and the ballasted track
+//! (the whole SPEC §7 object except the wall-clock fields of `run`), and `boundaries.json` of
+//! `sweeps/quick.json`.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn xwind() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_xwind"))
+}
+
+fn workspace() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+}
+
+fn golden(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("tests/golden")
+        .join(name)
+}
+
+/// Replace the number after each `"key":` by 0: wall-clock fields differ from run to run.
+fn mask(text: &str, keys: &[&str]) -> String {
+    let mut out = text.to_string();
+    for key in keys {
+        let pat = format!("\"{key}\":");
+        let mut from = 0;
+        while let Some(i) = out[from..].find(&pat) {
+            let start = from + i + pat.len();
+            let len = out[start..]
+                .find([',', '}', '\n'])
+                .expect("a number ends the field");
+            out.replace_range(start..start + len, "0");
+            from = start;
+        }
+    }
+    out
+}
+
+/// Compare `actual` with the stored baseline `name`, or store it under `XWIND_BLESS=1`.
+fn check(name: &str, actual: &str) {
+    let path = golden(name);
+    if std::env::var_os("XWIND_BLESS").is_some() {
+        std::fs::write(&path, actual).unwrap();
+        return;
+    }
+    let expected = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("{}: {e} (XWIND_BLESS=1 writes it)", path.display()));
+    if expected != actual {
+        let first = expected
+            .char_indices()
+            .zip(actual.chars())
+            .find(|((_, a), b)| a != b)
+            .map(|((i, _), _)| i)
+            .unwrap_or(expected.len().min(actual.len()));
+        let lo = first.saturating_sub(120);
+        panic!(
+            "{name} differs from the golden baseline at byte {first}:\n expected …{}…\n   actual …{}…",
+            String::from_utf8_lossy(&expected.as_bytes()[lo..(first + 120).min(expected.len())]),
+            String::from_utf8_lossy(&actual.as_bytes()[lo..(first + 120).min(actual.len())]),
+        );
+    }
+}
+
+fn simulate(track: &str, wind: &str) {
+    let out = xwind()
+        .args([
+            "simulate",
+            "--speed-kmh",
+            "300",
+            "--angle-deg",
+            "90",
+            "--wind-ms",
+            wind,
+            "--track",
+            track,
+            "--json",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let masked = mask(&text, &["wall_s", "real_time_factor"]);
+    check(
+        &format!("simulate_{track}_300kmh_90deg_{wind}ms.json"),
+        &masked,
+    );
+}
+
+#[test]
+fn rigid_20_ms_is_the_baseline() {
+    simulate("rigid", "20");
+}
+
+#[test]
+fn rigid_35_ms_is_the_baseline() {
+    simulate("rigid", "35");
+}
+
+#[test]
+fn ballasted_20_ms_is_the_baseline() {
+    simulate("ballasted", "20");
+}
+
+#[test]
+fn ballasted_35_ms_is_the_baseline() {
+    simulate("ballasted", "35");
+}
+
+#[test]
+fn quick_sweep_boundaries_are_the_baseline() {
+    let dir = std::env::temp_dir().join(format!("xwind-golden-quick-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = xwind()
+        .arg("sweep")
+        .arg(workspace().join("sweeps/quick.json"))
+        .arg("--out")
+        .arg(&dir)
+        .args(["--no-plot", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.join("boundaries.json")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    check("sweep_quick_boundaries.json", &text);
+}
