@@ -138,3 +138,39 @@ fn quick_sweep_boundaries_are_the_baseline() {
     let _ = std::fs::remove_dir_all(&dir);
     check("sweep_quick_boundaries.json", &text);
 }
+
+/// A journal written by an earlier version (fac8b66) of the same sweep still resumes: every run is
+/// replayed from it (nothing is appended) and the boundaries are the baseline's.
+#[test]
+fn an_old_journal_resumes_to_the_baseline_without_new_runs() {
+    let dir = std::env::temp_dir().join(format!("xwind-golden-resume-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let old = golden("sweep_quick_journal_fac8b66.jsonl");
+    let journal = dir.join("journal.jsonl");
+    std::fs::copy(&old, &journal).unwrap();
+    let out = xwind()
+        .arg("sweep")
+        .arg(workspace().join("sweeps/quick.json"))
+        .arg("--out")
+        .arg(&dir)
+        .args(["--no-plot", "--quiet"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let after = std::fs::read(&journal).unwrap();
+    let text = std::fs::read_to_string(dir.join("boundaries.json")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(after, std::fs::read(&old).unwrap(), "runs were appended");
+    if std::env::var_os("XWIND_BLESS").is_none() {
+        let expected = std::fs::read_to_string(golden("sweep_quick_boundaries.json")).unwrap();
+        assert!(
+            expected == text,
+            "the resumed boundaries differ from the baseline"
+        );
+    }
+}
