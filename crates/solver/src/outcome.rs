@@ -5,20 +5,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::scenario::Scenario;
 
-/// The eleven criterion keys, in the paper's order (§3), then the dynamic derailment outcome.
-pub const CRITERIA: [&str; 11] = [
-    "nadal",
-    "axle_sum",
-    "lv_time",
-    "lv_distance",
-    "bogie_side",
-    "prudhomme",
-    "unloading",
-    "overturning",
-    "wheel_rise",
-    "contact_position",
-    "derailment",
-];
+pub use crate::criteria::CRITERIA;
 
 /// How a run ended.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -1,7 +1,7 @@
 //! (3) L/V time duration (JNR) and (4) L/V distance duration (FRA): the longest continuous time a
 //! wheel's Nadal L/V stays above the level (default 0.8), and that time × V_T.
 
-use super::{Place, Sample};
+use super::{Criterion, Place, Sample};
 use crate::outcome::{CriterionResult, Limit};
 
 /// Both duration criteria (they share their running state).
@@ -99,9 +99,44 @@ impl LvDuration {
             )),
         };
         (
-            make(time, self.time_limit, "s", self.first_time_exceeded),
-            make(dist, self.distance_limit, "m", self.first_distance_exceeded),
+            make(
+                time,
+                self.time_limit,
+                Criterion::LvTime.unit(),
+                self.first_time_exceeded,
+            ),
+            make(
+                dist,
+                self.distance_limit,
+                Criterion::LvDistance.unit(),
+                self.first_distance_exceeded,
+            ),
         )
+    }
+}
+
+impl super::Monitor for LvDuration {
+    fn observe(&mut self, s: &Sample) {
+        LvDuration::observe(self, s);
+    }
+
+    fn exceeded(&self) -> super::CriteriaSet {
+        super::CriteriaSet::when(Criterion::LvTime, self.first_time_exceeded.is_some()).union(
+            super::CriteriaSet::when(
+                Criterion::LvDistance,
+                self.first_distance_exceeded.is_some(),
+            ),
+        )
+    }
+
+    fn report(&self, out: &mut dyn FnMut(Criterion, CriterionResult)) {
+        let (time, distance) = self.results();
+        out(Criterion::LvTime, time);
+        out(Criterion::LvDistance, distance);
+    }
+
+    fn clone_box(&self) -> Box<dyn super::Monitor> {
+        Box::new(self.clone())
     }
 }
 

@@ -1,7 +1,7 @@
 //! (9) Wheel rise Z_up and (10) contact position y_con: criteria on the contact geometry.
 
 use super::extreme::Extreme;
-use super::{Place, Sample};
+use super::{Criterion, Place, Sample};
 use crate::outcome::{CriterionResult, Limit};
 
 /// Wheel rise relative to the rail head, reported in mm.
@@ -32,7 +32,9 @@ impl WheelRise {
 
     /// Result (mm).
     pub fn result(&self) -> CriterionResult {
-        let mut r = self.ext.result("mm", self.note.clone());
+        let mut r = self
+            .ext
+            .result(Criterion::WheelRise.unit(), self.note.clone());
         r.value = r.value.map(|v| v * 1000.0);
         r.limit = Limit::Upper(self.ext.limit * 1000.0);
         r
@@ -110,7 +112,7 @@ impl ContactPosition {
             min: min.map(|m| m.0 * 1000.0),
             max: max.map(|m| m.0 * 1000.0),
             limit: Limit::Band([self.band[0] * 1000.0, self.band[1] * 1000.0]),
-            unit: "mm".into(),
+            unit: Criterion::ContactPosition.unit().into(),
             exceeded: margin.is_some_and(|m| m > 0.0),
             at_s: worse.map(|w| w.1),
             location: worse.map(|w| w.2.to_string()),
@@ -118,6 +120,26 @@ impl ContactPosition {
             margin,
             note: self.note.clone(),
         }
+    }
+}
+
+super::extreme_monitor!(WheelRise => Criterion::WheelRise);
+
+impl super::Monitor for ContactPosition {
+    fn observe(&mut self, s: &Sample) {
+        ContactPosition::observe(self, s);
+    }
+
+    fn exceeded(&self) -> super::CriteriaSet {
+        super::CriteriaSet::when(Criterion::ContactPosition, self.first_exceeded_s.is_some())
+    }
+
+    fn report(&self, out: &mut dyn FnMut(Criterion, CriterionResult)) {
+        out(Criterion::ContactPosition, self.result());
+    }
+
+    fn clone_box(&self) -> Box<dyn super::Monitor> {
+        Box::new(self.clone())
     }
 }
 

@@ -19,6 +19,7 @@
 //!   nominal rolling circle, negative toward the flange; a lifted wheel has none.
 //! - All criteria are evaluated from the wind entry time on.
 
+mod catalogue;
 mod duration;
 pub mod extreme;
 mod geometry;
@@ -28,14 +29,39 @@ mod unloading;
 
 use std::collections::BTreeMap;
 
-use crate::model::CriteriaLimits;
 use crate::outcome::CriterionResult;
 
+pub use catalogue::{Criterion, CriterionKind, LimitSource, Monitor, CRITERIA};
 pub use duration::LvDuration;
 pub use geometry::{ContactPosition, WheelRise};
 pub use prudhomme::Prudhomme;
 pub use ratios::{AxleSum, BogieSide, Nadal};
 pub use unloading::{Overturning, Unloading};
+
+/// [`Monitor`] for a monitor whose state is one [`extreme::Extreme`] in a field `ext` and whose
+/// inherent `observe`/`result` evaluate criterion `$criterion`.
+macro_rules! extreme_monitor {
+    ($monitor:ty => $criterion:expr) => {
+        impl super::Monitor for $monitor {
+            fn observe(&mut self, s: &super::Sample) {
+                <$monitor>::observe(self, s);
+            }
+
+            fn exceeded(&self) -> super::CriteriaSet {
+                super::CriteriaSet::when($criterion, self.ext.first_exceeded_s.is_some())
+            }
+
+            fn report(&self, out: &mut dyn FnMut(Criterion, crate::outcome::CriterionResult)) {
+                out($criterion, self.result());
+            }
+
+            fn clone_box(&self) -> Box<dyn super::Monitor> {
+                Box::new(self.clone())
+            }
+        }
+    };
+}
+use extreme_monitor;
 
 /// Where an extreme occurred.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -107,109 +133,49 @@ pub struct MonitorSetup {
     pub geometry_note: Option<String>,
 }
 
-/// All ten criteria together.
+/// The monitors of every criterion of [`Criterion::ALL`] but `derailment` (see
+/// [`catalogue`]'s `monitors`).
 #[derive(Debug, Clone)]
 pub struct Monitors {
-    nadal: Nadal,
-    axle_sum: AxleSum,
-    lv: LvDuration,
-    bogie_side: BogieSide,
-    prudhomme: Prudhomme,
-    unloading: Unloading,
-    overturning: Overturning,
-    wheel_rise: WheelRise,
-    contact_position: ContactPosition,
+    monitors: Vec<Box<dyn Monitor>>,
 }
 
 impl Monitors {
     /// Set up all monitors.
-    pub fn new(l: &CriteriaLimits, s: &MonitorSetup) -> Monitors {
-        let thr = l.min_load_fraction;
-        let p0_axle: Vec<f64> = s.p0.iter().map(|a| a[0] + a[1]).collect();
-        let mean_axle = p0_axle.iter().sum::<f64>() / 4.0;
+    pub fn new(l: &crate::model::CriteriaLimits, s: &MonitorSetup) -> Monitors {
         Monitors {
-            nadal: Nadal::new(l.nadal, thr, s.p0),
-            axle_sum: AxleSum::new(l.axle_sum, thr, s.p0),
-            lv: LvDuration::new(
-                l.lv_duration_level,
-                l.lv_time_s,
-                l.lv_distance_m,
-                thr,
-                s.p0,
-                s.speed,
-                s.dt,
-            ),
-            bogie_side: BogieSide::new(l.bogie_side, thr, s.p0),
-            prudhomme: Prudhomme::new(
-                (l.prudhomme_constant_kn + mean_axle / 1000.0 / l.prudhomme_axle_load_divisor)
-                    * 1000.0,
-                l.prudhomme_window_m,
-                s.speed,
-                s.dt,
-            ),
-            unloading: Unloading::new(l.unloading, s.p0),
-            overturning: Overturning::new(l.overturning, s.windward),
-            wheel_rise: WheelRise::new(s.wheel_rise_limit, s.geometry_note.clone()),
-            contact_position: ContactPosition::new(s.contact_band, s.geometry_note.clone()),
+            monitors: catalogue::monitors(l, s),
         }
     }
 
     /// Observe one instant.
     pub fn observe(&mut self, s: &Sample) {
-        self.nadal.observe(s);
-        self.axle_sum.observe(s);
-        self.lv.observe(s);
-        self.bogie_side.observe(s);
-        self.prudhomme.observe(s);
-        self.unloading.observe(s);
-        self.overturning.observe(s);
-        self.wheel_rise.observe(s);
-        self.contact_position.observe(s);
+        for m in &mut self.monitors {
+            m.observe(s);
+        }
     }
 
-    /// The criteria exceeded so far, as a set over [`crate::CRITERIA`] (never `derailment`, which
-    /// is not a monitor). Cheap: read at every step by an early stop ([`StopWhen`]).
+    /// The criteria exceeded so far (never `derailment`, which is not a monitor). Cheap: read at
+    /// every step by an early stop ([`StopWhen`]).
     pub fn exceeded(&self) -> CriteriaSet {
-        let flags = [
-            self.nadal.ext.first_exceeded_s,
-            self.axle_sum.ext.first_exceeded_s,
-            self.lv.first_time_exceeded,
-            self.lv.first_distance_exceeded,
-            self.bogie_side.ext.first_exceeded_s,
-            self.prudhomme.ext.first_exceeded_s,
-            self.unloading.ext.first_exceeded_s,
-            self.overturning.ext.first_exceeded_s,
-            self.wheel_rise.ext.first_exceeded_s,
-            self.contact_position.first_exceeded_s,
-        ];
-        let mut set = CriteriaSet::EMPTY;
-        for (i, f) in flags.iter().enumerate() {
-            if f.is_some() {
-                set.0 |= 1 << i;
-            }
-        }
-        set
+        self.monitors
+            .iter()
+            .fold(CriteriaSet::EMPTY, |set, m| set.union(m.exceeded()))
     }
 
     /// Results by key (the derailment entry is added by the caller).
     pub fn report(&self) -> BTreeMap<String, CriterionResult> {
         let mut m = BTreeMap::new();
-        m.insert("nadal".into(), self.nadal.result());
-        m.insert("axle_sum".into(), self.axle_sum.result());
-        let (time, dist) = self.lv.results();
-        m.insert("lv_time".into(), time);
-        m.insert("lv_distance".into(), dist);
-        m.insert("bogie_side".into(), self.bogie_side.result());
-        m.insert("prudhomme".into(), self.prudhomme.result());
-        m.insert("unloading".into(), self.unloading.result());
-        m.insert("overturning".into(), self.overturning.result());
-        m.insert("wheel_rise".into(), self.wheel_rise.result());
-        m.insert("contact_position".into(), self.contact_position.result());
+        for monitor in &self.monitors {
+            monitor.report(&mut |c, r| {
+                m.insert(c.key().to_string(), r);
+            });
+        }
         m
     }
 }
 
-/// A set of criteria, by their index in [`crate::CRITERIA`].
+/// A set of criteria (a bit per [`Criterion::index`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub struct CriteriaSet(u16);
 
@@ -217,14 +183,28 @@ impl CriteriaSet {
     /// No criterion.
     pub const EMPTY: CriteriaSet = CriteriaSet(0);
 
-    /// The set of the given keys; None if a key is not one of [`crate::CRITERIA`].
+    /// The set of the given keys; None if a key is not one of [`CRITERIA`].
     pub fn of<'a>(keys: impl IntoIterator<Item = &'a str>) -> Option<CriteriaSet> {
         let mut set = CriteriaSet::EMPTY;
         for k in keys {
-            let i = crate::CRITERIA.iter().position(|c| *c == k)?;
-            set.0 |= 1 << i;
+            set.0 |= 1 << Criterion::from_key(k)?.index();
         }
         Some(set)
+    }
+
+    /// `{criterion}` if `yes`, else the empty set.
+    pub fn when(criterion: Criterion, yes: bool) -> CriteriaSet {
+        CriteriaSet(u16::from(yes) << criterion.index())
+    }
+
+    /// The criteria in either set.
+    pub fn union(self, other: CriteriaSet) -> CriteriaSet {
+        CriteriaSet(self.0 | other.0)
+    }
+
+    /// Whether `criterion` is in the set.
+    pub fn contains(self, criterion: Criterion) -> bool {
+        self.0 & (1 << criterion.index()) != 0
     }
 
     /// Whether the set is empty.

@@ -2,7 +2,7 @@
 //! 2 m), limit 10 + P0/3 kN with P0 the static axle load in kN.
 
 use super::extreme::Extreme;
-use super::{Place, Sample};
+use super::{Criterion, Place, Sample};
 use crate::outcome::CriterionResult;
 
 /// Sliding-mean axle lateral force.
@@ -60,14 +60,17 @@ impl Prudhomme {
 
     /// Result (kN).
     pub fn result(&self) -> CriterionResult {
-        let mut r = self
-            .ext
-            .result("kN", Some(format!("sliding mean over {} m", self.window_m)));
+        let mut r = self.ext.result(
+            Criterion::Prudhomme.unit(),
+            Some(format!("sliding mean over {} m", self.window_m)),
+        );
         r.value = r.value.map(|v| v / 1000.0);
         r.limit = crate::outcome::Limit::Upper(self.ext.limit / 1000.0);
         r
     }
 }
+
+super::extreme_monitor!(Prudhomme => Criterion::Prudhomme);
 
 #[cfg(test)]
 mod tests {

@@ -1,7 +1,7 @@
 //! L/V ratio criteria: (1) Nadal single-wheel, (2) Weinstock axle sum, (5) bogie-side sum.
 
 use super::extreme::Extreme;
-use super::{Place, Sample};
+use super::{Criterion, Place, Sample};
 use crate::outcome::CriterionResult;
 
 /// (1) Nadal: max over wheels of Q/P, Q toward the field side, while P ≥ threshold·P0.
@@ -39,7 +39,7 @@ impl Nadal {
 
     /// Result.
     pub fn result(&self) -> CriterionResult {
-        self.ext.result("-", None)
+        self.ext.result(Criterion::Nadal.unit(), None)
     }
 }
 
@@ -72,7 +72,7 @@ impl AxleSum {
 
     /// Result.
     pub fn result(&self) -> CriterionResult {
-        self.ext.result("-", None)
+        self.ext.result(Criterion::AxleSum.unit(), None)
     }
 }
 
@@ -109,9 +109,13 @@ impl BogieSide {
 
     /// Result.
     pub fn result(&self) -> CriterionResult {
-        self.ext.result("-", None)
+        self.ext.result(Criterion::BogieSide.unit(), None)
     }
 }
+
+super::extreme_monitor!(Nadal => Criterion::Nadal);
+super::extreme_monitor!(AxleSum => Criterion::AxleSum);
+super::extreme_monitor!(BogieSide => Criterion::BogieSide);
 
 #[cfg(test)]
 mod tests {

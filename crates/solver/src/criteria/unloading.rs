@@ -2,7 +2,7 @@
 //! (ΣP_lee − ΣP_wind)/(ΣP_lee + ΣP_wind) per bogie.
 
 use super::extreme::Extreme;
-use super::{Place, Sample};
+use super::{Criterion, Place, Sample};
 use crate::outcome::CriterionResult;
 
 /// Wheel unloading: 1.0 for a lifted wheel (P clipped at 0).
@@ -34,7 +34,7 @@ impl Unloading {
 
     /// Result.
     pub fn result(&self) -> CriterionResult {
-        self.ext.result("-", None)
+        self.ext.result(Criterion::Unloading.unit(), None)
     }
 }
 
@@ -75,9 +75,12 @@ impl Overturning {
 
     /// Result.
     pub fn result(&self) -> CriterionResult {
-        self.ext.result("-", None)
+        self.ext.result(Criterion::Overturning.unit(), None)
     }
 }
+
+super::extreme_monitor!(Unloading => Criterion::Unloading);
+super::extreme_monitor!(Overturning => Criterion::Overturning);
 
 #[cfg(test)]
 mod tests {
