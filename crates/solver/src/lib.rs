@@ -19,7 +19,6 @@ pub use outcome::{CriterionResult, Outcome, RunStatus, Summary, CRITERIA};
 pub mod aero;
 pub mod contact;
 pub mod criteria;
-pub mod derailment;
 pub mod equilibrium;
 pub mod profiles;
 pub mod simulate;

@@ -1,31 +1,24 @@
 //! One crosswind run: build the coupled system, find the static equilibrium, integrate with Zhai's
 //! method, stream the criteria and the derailment detector, and summarise (SPEC §3.5, §3.6, §7).
 
-use std::collections::BTreeMap;
 use std::time::Instant;
 
 use crate::aero::{relative_wind, Aero};
 use crate::contact::geometry::ContactGeometry;
 use crate::contact::wheel_rail::WheelRail;
-use crate::criteria::{MonitorSetup, Monitors, StopWhen, WheelSample};
-use crate::derailment::DerailmentDetector;
+use crate::criteria::{Judge, JudgeSetup, StopWhen, WheelSample};
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
 use crate::integrator::{Dynamics, Zhai, ZhaiState};
 use crate::model::{Model, TrackKind};
 use crate::outcome::{
-    AeroNote, CriterionResult, DerailmentReport, History, Limit, ModelNote, Outcome, Peaks,
-    RunStats, RunStatus, StaticReport, Summary,
+    AeroNote, History, ModelNote, Outcome, RunStats, RunStatus, StaticReport, Summary,
 };
 use crate::profiles;
 use crate::scenario::{Options, Scenario};
 use crate::system::{CoupledSystem, Track};
 use crate::track::ring::BallastedTrack;
 use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_BODIES, N_DOF};
-
-/// The paper's LMA limits for wheel rise and contact position (Jin et al. 2013, via §3).
-const LMA_WHEEL_RISE: f64 = 28.272e-3;
-const LMA_CONTACT_BAND: [f64; 2] = [-38.875e-3, 57.0e-3];
 
 /// Build the coupled system for a model and scenario (no equilibrium yet).
 pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem, InputError> {
@@ -322,14 +315,9 @@ struct Run {
     st: ZhaiState,
     p0_flat: [f64; 8],
     p0: [[f64; 2]; 4],
-    static_rise: [[f64; 2]; 4],
-    monitors: Monitors,
-    detector: DerailmentDetector,
+    judge: Judge,
     history: Option<History>,
     rec_every: Option<u64>,
-    peak_roll: f64,
-    peak_lat: f64,
-    max_normal: f64,
     status: RunStatus,
     step: u64,
     /// Stopped by [`Run::advance`] at the wind entry (not at the end).
@@ -364,7 +352,6 @@ impl Run {
                 "the static equilibrium has a wheel without load (check the profiles, gauge and back-to-back)",
             ));
         }
-        let static_rise: [[f64; 2]; 4] = sys.contacts.map(|w| w.map(|c| c.rolling_circle_height));
         // Free rolling: spin perturbation so that each wheelset rolls at its static contact radius.
         let speed = sys.speed;
         let mut v0 = vec![0.0; sys.n_q()];
@@ -377,53 +364,18 @@ impl Run {
             }
         }
 
-        let wheel_geom = &sys.contact.geometry.wheel;
-        let lma = model.contact.wheel_profile.name() == "LMA";
-        let (rise_limit, band, note) = match (model.criteria.wheel_rise_mm, model.criteria.contact_position_mm) {
-            (Some(r), Some(b)) => (r * 1e-3, [b[0] * 1e-3, b[1] * 1e-3], None),
-            (r, b) if lma => (
-                r.map_or(LMA_WHEEL_RISE, |v| v * 1e-3),
-                b.map_or(LMA_CONTACT_BAND, |v| [v[0] * 1e-3, v[1] * 1e-3]),
-                Some("LMA limits of the paper (§3, after Jin et al. 2013)".to_string()),
-            ),
-            (r, b) => (
-                r.map_or(wheel_geom.flange_height_m, |v| v * 1e-3),
-                b.map_or([wheel_geom.steepest_flank_y_m, wheel_geom.tread_end_y_m], |v| [v[0] * 1e-3, v[1] * 1e-3]),
-                Some(format!(
-                    "limits derived from the {} profile: flange height {:.3} mm; steepest flank at {:.3} mm ({:.1}°), end of tread {:.3} mm",
-                    wheel_geom.table.name(),
-                    wheel_geom.flange_height_m * 1e3,
-                    wheel_geom.steepest_flank_y_m * 1e3,
-                    wheel_geom.steepest_flank_angle_rad.to_degrees(),
-                    wheel_geom.tread_end_y_m * 1e3
-                )),
-            ),
-        };
-        let wind_side = windward(scenario);
-        let monitors = Monitors::new(
-            &model.criteria,
-            &MonitorSetup {
+        let judge = Judge::new(
+            model,
+            &JudgeSetup {
                 p0,
+                static_contacts: &sys.contacts,
+                wheel: &sys.contact.geometry.wheel,
+                rolling_circle_half_spacing_m: sys.vehicle.rolling_circle_half_spacing,
                 speed,
                 dt: options.dt_s,
-                windward: wind_side,
-                wheel_rise_limit: rise_limit,
-                contact_band: band,
-                geometry_note: note,
+                windward: windward(scenario),
+                from_s: scenario.wind_entry_s,
             },
-        );
-        let s0 = sys.vehicle.rolling_circle_half_spacing;
-        let h_c = model.vehicle.carbody.cog_height_m;
-        let tipping = model
-            .derailment
-            .tipping_roll_deg
-            .map_or((s0 / h_c).atan(), f64::to_radians);
-        let detector = DerailmentDetector::new(
-            model.derailment.overturn_lift_mm * 1e-3,
-            tipping,
-            model.derailment.flange_climb_margin_mm * 1e-3,
-            wind_side,
-            wheel_geom.flange_tip_y_m,
         );
 
         let zhai = Zhai::new(options.dt_s);
@@ -442,14 +394,9 @@ impl Run {
             st,
             p0_flat,
             p0,
-            static_rise,
-            monitors,
-            detector,
+            judge,
             history,
             rec_every,
-            peak_roll: 0.0,
-            peak_lat: 0.0,
-            max_normal: 0.0,
             status: RunStatus::Completed,
             step: 0,
             paused: false,
@@ -462,8 +409,6 @@ impl Run {
     fn advance(&mut self, options: &Options, pause_at_wind: bool, stop: StopWhen) {
         let scenario = &self.scenario;
         let n_steps = (scenario.end_s() / options.dt_s).round() as u64;
-        let mut samples = [[WheelSample::default(); 2]; 4];
-        let mut rise = [[0.0; 2]; 4];
         self.paused = false;
         loop {
             if pause_at_wind && self.sys.wind_ramp(self.st.t + self.zhai.dt) > 0.0 {
@@ -473,54 +418,24 @@ impl Run {
             // Sample the state just evaluated (time st.t).
             let (sys, st) = (&self.sys, &self.st);
             let t = st.t;
-            for w in 0..4 {
-                for s in 0..2 {
-                    let c = &sys.contacts[w][s];
-                    let sign = if s == 0 { -1.0 } else { 1.0 };
-                    rise[w][s] = c.rolling_circle_height - self.static_rise[w][s];
-                    let normal: f64 = c.points[..c.n_points].iter().map(|p| p.normal_force).sum();
-                    samples[w][s] = WheelSample {
-                        p: c.vertical(),
-                        q_field: -c.lateral(),
-                        q: sign * c.lateral(),
-                        rise: rise[w][s],
-                        contact_y: c.contact_y,
-                        normal,
-                    };
-                }
-            }
+            self.judge.sample(&sys.contacts);
             let car_roll = st.q[ix(0, dof::ROLL)];
             let car_lat = st.q[ix(0, dof::Y)];
             if let (Some(h), Some(every)) = (self.history.as_mut(), self.rec_every) {
                 if self.step % every == 0 {
-                    h.rows.push(history_row(t, &st.q, &samples, &self.p0, sys));
+                    h.rows
+                        .push(history_row(t, &st.q, self.judge.samples(), &self.p0, sys));
                 }
             }
             if let Some(reason) = diverged(&st.q, &st.v, self.step % TRACK_CHECK_EVERY == 0) {
                 self.status = RunStatus::Diverged { at_s: t, reason };
                 return;
             }
-            if t >= scenario.wind_entry_s - 1e-12 {
-                self.monitors.observe(&crate::criteria::Sample {
-                    t,
-                    wheels: &samples,
-                });
-                if car_roll.abs() > self.peak_roll.abs() {
-                    self.peak_roll = car_roll;
-                }
-                if car_lat.abs() > self.peak_lat.abs() {
-                    self.peak_lat = car_lat;
-                }
-                for w in samples.iter().flatten() {
-                    self.max_normal = self.max_normal.max(w.normal);
-                }
-            }
-            if self.detector.observe(t, &sys.contacts, &rise, car_roll)
-                && options.stop_at_derailment
+            if self.judge.observe(t, &sys.contacts, car_roll, car_lat) && options.stop_at_derailment
             {
                 return;
             }
-            if stop.met_by(&self.monitors) {
+            if self.judge.stop_met(stop) {
                 self.status = RunStatus::Stopped { at_s: t };
                 return;
             }
@@ -539,16 +454,12 @@ impl Run {
             sys,
             st,
             p0_flat,
-            monitors,
-            detector,
+            judge,
             history,
             mut status,
-            peak_roll,
-            peak_lat,
-            max_normal,
             ..
         } = self;
-        if let Some(ev) = &detector.event {
+        if let Some(ev) = judge.derailment() {
             if matches!(status, RunStatus::Completed | RunStatus::Stopped { .. }) {
                 status = RunStatus::Derailed {
                     mode: ev.mode,
@@ -557,32 +468,7 @@ impl Run {
                 };
             }
         }
-        let peaks = Peaks {
-            carbody_roll_deg: peak_roll.to_degrees(),
-            carbody_lateral_mm: peak_lat * 1000.0,
-            max_normal_force_n: max_normal,
-        };
-        let mut criteria: BTreeMap<String, CriterionResult> = monitors.report();
-        let derailed = detector.event.is_some();
-        criteria.insert(
-            "derailment".into(),
-            CriterionResult {
-                value: Some(if derailed { 1.0 } else { 0.0 }),
-                min: None,
-                max: None,
-                limit: Limit::None,
-                unit: "-".into(),
-                exceeded: derailed,
-                at_s: detector.event.as_ref().map(|e| e.at_s),
-                location: detector.event.as_ref().map(|e| e.wheel.clone()),
-                first_exceeded_s: detector.event.as_ref().map(|e| e.at_s),
-                margin: Some(if derailed { 1.0 } else { -1.0 }),
-                note: detector
-                    .event
-                    .as_ref()
-                    .map(|e| format!("{:?}", e.mode).to_lowercase()),
-            },
-        );
+        let (criteria, derailment, peaks) = judge.report();
         let simulated = st.t;
         let summary = Summary {
             scenario,
@@ -603,12 +489,7 @@ impl Run {
                 weight_share_n: sys.vehicle.weight_share(),
             },
             criteria,
-            derailment: DerailmentReport {
-                derailed,
-                mode: detector.event.as_ref().map(|e| e.mode),
-                at_s: detector.event.as_ref().map(|e| e.at_s),
-                wheel: detector.event.as_ref().map(|e| e.wheel.clone()),
-            },
+            derailment,
             peaks,
             run: RunStats {
                 steps: st.steps,

@@ -1,5 +1,5 @@
-//! The ten derailment criteria of the paper's §3 as streaming monitors (SPEC §4), plus the
-//! derailment outcome of [`crate::derailment`].
+//! The ten derailment criteria of the paper's §3 as streaming monitors (SPEC §4), the derailment
+//! detector (SPEC §3.6), and the [`Judge`] that runs them all over a run.
 //!
 //! Conventions (documented choices where the paper is silent):
 //! - P is the vertical and Q the lateral wheel–rail force of one wheel, track frame, summed over its
@@ -20,9 +20,12 @@
 //! - All criteria are evaluated from the wind entry time on.
 
 mod catalogue;
+pub(crate) mod derailment;
 mod duration;
 pub mod extreme;
 mod geometry;
+mod judge;
+mod limits;
 mod prudhomme;
 mod ratios;
 mod unloading;
@@ -32,8 +35,11 @@ use std::collections::BTreeMap;
 use crate::outcome::CriterionResult;
 
 pub use catalogue::{Criterion, CriterionKind, LimitSource, Monitor, CRITERIA};
+pub use derailment::DerailmentEvent;
 pub use duration::LvDuration;
 pub use geometry::{ContactPosition, WheelRise};
+pub use judge::{Judge, JudgeSetup};
+pub use limits::{GeometryLimits, LMA_CONTACT_BAND_M, LMA_WHEEL_RISE_M};
 pub use prudhomme::Prudhomme;
 pub use ratios::{AxleSum, BogieSide, Nadal};
 pub use unloading::{Overturning, Unloading};

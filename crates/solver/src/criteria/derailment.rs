@@ -10,8 +10,8 @@
 //!
 //! With no lateral wind component both sides are checked for overturning.
 
+use super::Place;
 use crate::contact::wheel_rail::WheelContact;
-use crate::criteria::Place;
 use crate::outcome::DerailmentMode;
 use crate::track::PerWheel;
 

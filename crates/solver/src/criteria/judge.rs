@@ -1,0 +1,193 @@
+//! The one place where a run is judged: the samples cut from the contacts, the monitors of every
+//! criterion, the derailment detector, the motion peaks, and the report of them all (the
+//! `derailment` entry included). The run loop only feeds it.
+
+use std::collections::BTreeMap;
+
+use super::derailment::{DerailmentDetector, DerailmentEvent};
+use super::limits::GeometryLimits;
+use super::{Criterion, MonitorSetup, Monitors, Sample, StopWhen, WheelSample};
+use crate::contact::wheel_rail::WheelContact;
+use crate::model::Model;
+use crate::outcome::{CriterionResult, DerailmentReport, Limit, Peaks};
+use crate::profiles::WheelProfile;
+use crate::track::PerWheel;
+
+/// What the judge needs to know of the run before its first step.
+#[derive(Debug, Clone, Copy)]
+pub struct JudgeSetup<'a> {
+    /// Static wheel loads P0 `[wheelset][side]`, N.
+    pub p0: [[f64; 2]; 4],
+    /// The static contacts (their rolling-circle heights are the zero of the wheel rise).
+    pub static_contacts: &'a PerWheel<WheelContact>,
+    /// The wheel profile in use.
+    pub wheel: &'a WheelProfile,
+    /// Half the distance between the rolling circles, m.
+    pub rolling_circle_half_spacing_m: f64,
+    /// Forward speed, m/s.
+    pub speed: f64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Windward side: Some(0) left, Some(1) right, None no lateral wind component.
+    pub windward: Option<usize>,
+    /// Criteria are evaluated from this time on, s.
+    pub from_s: f64,
+}
+
+/// Monitors, derailment detector and peaks of one run.
+#[derive(Debug, Clone)]
+pub struct Judge {
+    from_s: f64,
+    static_rise: [[f64; 2]; 4],
+    samples: [[WheelSample; 2]; 4],
+    rise: [[f64; 2]; 4],
+    monitors: Monitors,
+    detector: DerailmentDetector,
+    peak_roll: f64,
+    peak_lat: f64,
+    max_normal: f64,
+}
+
+impl Judge {
+    /// Resolve the limits (SPEC §4) and set up the monitors and the detector (SPEC §3.6).
+    pub fn new(model: &Model, s: &JudgeSetup) -> Judge {
+        let lma = model.contact.wheel_profile.name() == "LMA";
+        let limits = GeometryLimits::resolve(&model.criteria, s.wheel, lma);
+        let monitors = Monitors::new(
+            &model.criteria,
+            &MonitorSetup {
+                p0: s.p0,
+                speed: s.speed,
+                dt: s.dt,
+                windward: s.windward,
+                wheel_rise_limit: limits.wheel_rise_m,
+                contact_band: limits.contact_band_m,
+                geometry_note: limits.note,
+            },
+        );
+        let h_c = model.vehicle.carbody.cog_height_m;
+        let tipping = model.derailment.tipping_roll_deg.map_or(
+            (s.rolling_circle_half_spacing_m / h_c).atan(),
+            f64::to_radians,
+        );
+        let detector = DerailmentDetector::new(
+            model.derailment.overturn_lift_mm * 1e-3,
+            tipping,
+            model.derailment.flange_climb_margin_mm * 1e-3,
+            s.windward,
+            s.wheel.flange_tip_y_m,
+        );
+        Judge {
+            from_s: s.from_s,
+            static_rise: s
+                .static_contacts
+                .map(|w| w.map(|c| c.rolling_circle_height)),
+            samples: [[WheelSample::default(); 2]; 4],
+            rise: [[0.0; 2]; 4],
+            monitors,
+            detector,
+            peak_roll: 0.0,
+            peak_lat: 0.0,
+            max_normal: 0.0,
+        }
+    }
+
+    /// Cut the samples of this instant from the contacts (read by [`Self::samples`] and
+    /// [`Self::observe`]).
+    pub fn sample(&mut self, contacts: &PerWheel<WheelContact>) {
+        for w in 0..4 {
+            for s in 0..2 {
+                let c = &contacts[w][s];
+                let sign = if s == 0 { -1.0 } else { 1.0 };
+                self.rise[w][s] = c.rolling_circle_height - self.static_rise[w][s];
+                let normal: f64 = c.points[..c.n_points].iter().map(|p| p.normal_force).sum();
+                self.samples[w][s] = WheelSample {
+                    p: c.vertical(),
+                    q_field: -c.lateral(),
+                    q: sign * c.lateral(),
+                    rise: self.rise[w][s],
+                    contact_y: c.contact_y,
+                    normal,
+                };
+            }
+        }
+    }
+
+    /// The samples of the last [`Self::sample`], `[wheelset][side]`.
+    pub fn samples(&self) -> &[[WheelSample; 2]; 4] {
+        &self.samples
+    }
+
+    /// Judge the instant `t` last sampled: the criteria and peaks from the wind entry on, the
+    /// derailment detector always. `car_roll` (rad) and `car_lat` (m) are the car body's roll and
+    /// lateral displacement. Returns whether the vehicle has derailed.
+    pub fn observe(
+        &mut self,
+        t: f64,
+        contacts: &PerWheel<WheelContact>,
+        car_roll: f64,
+        car_lat: f64,
+    ) -> bool {
+        if t >= self.from_s - 1e-12 {
+            self.monitors.observe(&Sample {
+                t,
+                wheels: &self.samples,
+            });
+            if car_roll.abs() > self.peak_roll.abs() {
+                self.peak_roll = car_roll;
+            }
+            if car_lat.abs() > self.peak_lat.abs() {
+                self.peak_lat = car_lat;
+            }
+            for w in self.samples.iter().flatten() {
+                self.max_normal = self.max_normal.max(w.normal);
+            }
+        }
+        self.detector.observe(t, contacts, &self.rise, car_roll)
+    }
+
+    /// Whether the early stop `stop` is met now.
+    pub fn stop_met(&self, stop: StopWhen) -> bool {
+        stop.met_by(&self.monitors)
+    }
+
+    /// The first derailment event, if any.
+    pub fn derailment(&self) -> Option<&DerailmentEvent> {
+        self.detector.event.as_ref()
+    }
+
+    /// Every criterion by key (see [`Criterion::ALL`]), the derailment block and the peaks.
+    pub fn report(&self) -> (BTreeMap<String, CriterionResult>, DerailmentReport, Peaks) {
+        let mut criteria = self.monitors.report();
+        let event = self.detector.event.as_ref();
+        let derailed = event.is_some();
+        criteria.insert(
+            Criterion::Derailment.key().into(),
+            CriterionResult {
+                value: Some(if derailed { 1.0 } else { 0.0 }),
+                min: None,
+                max: None,
+                limit: Limit::None,
+                unit: Criterion::Derailment.unit().into(),
+                exceeded: derailed,
+                at_s: event.map(|e| e.at_s),
+                location: event.map(|e| e.wheel.clone()),
+                first_exceeded_s: event.map(|e| e.at_s),
+                margin: Some(if derailed { 1.0 } else { -1.0 }),
+                note: event.map(|e| format!("{:?}", e.mode).to_lowercase()),
+            },
+        );
+        let derailment = DerailmentReport {
+            derailed,
+            mode: event.map(|e| e.mode),
+            at_s: event.map(|e| e.at_s),
+            wheel: event.map(|e| e.wheel.clone()),
+        };
+        let peaks = Peaks {
+            carbody_roll_deg: self.peak_roll.to_degrees(),
+            carbody_lateral_mm: self.peak_lat * 1000.0,
+            max_normal_force_n: self.max_normal,
+        };
+        (criteria, derailment, peaks)
+    }
+}
