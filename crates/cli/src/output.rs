@@ -1,33 +1,15 @@
 //! Writing results: `history.csv` (header with names and units, empty cell where a value does not
 //! exist, e.g. the contact position of a lifted wheel), `summary.json`, and the terminal table.
 
-use std::io::Write;
 use std::path::Path;
 
 use anyhow::Context;
 use xwind_solver::outcome::{History, Limit, Summary};
 use xwind_solver::{RunStatus, CRITERIA};
 
-/// Write a history as CSV.
+/// Write a history as CSV ([`History::to_csv`]).
 pub fn write_history_csv(path: &Path, h: &History) -> anyhow::Result<()> {
-    let f = std::fs::File::create(path).with_context(|| format!("creating {}", path.display()))?;
-    let mut w = std::io::BufWriter::new(f);
-    writeln!(w, "{}", h.columns.join(","))?;
-    let mut line = String::new();
-    for row in &h.rows {
-        line.clear();
-        for (i, v) in row.iter().enumerate() {
-            if i > 0 {
-                line.push(',');
-            }
-            if v.is_finite() {
-                line.push_str(&format!("{v:.6}"));
-            }
-        }
-        writeln!(w, "{line}")?;
-    }
-    w.flush()?;
-    Ok(())
+    std::fs::write(path, h.to_csv()).with_context(|| format!("writing {}", path.display()))
 }
 
 /// Write any serialisable value as pretty JSON.

@@ -174,3 +174,33 @@ fn an_old_journal_resumes_to_the_baseline_without_new_runs() {
         );
     }
 }
+
+/// The time history of the default run (every channel, SPEC §7), rigid track at 35 m/s, where the
+/// windward wheels lift: `history.csv` byte for byte.
+#[test]
+fn rigid_35_ms_history_is_the_baseline() {
+    let dir = std::env::temp_dir().join(format!("xwind-golden-history-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = xwind()
+        .args([
+            "simulate",
+            "--speed-kmh",
+            "300",
+            "--angle-deg",
+            "90",
+            "--wind-ms",
+            "35",
+        ])
+        .args(["--track", "rigid", "--history-interval-s", "0.05", "--out"])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.join("history.csv")).unwrap();
+    let _ = std::fs::remove_dir_all(&dir);
+    check("history_rigid_300kmh_90deg_35ms.csv", &text);
+}

@@ -31,46 +31,9 @@ pub fn read_history_csv(path: &Path) -> Result<History, PlotError> {
     parse_history_csv(&text).map_err(|m| PlotError::parse(path, m))
 }
 
-/// Parse the text of a `history.csv`.
+/// Parse the text of a `history.csv` ([`History::from_csv`]).
 pub fn parse_history_csv(text: &str) -> Result<History, String> {
-    let mut lines = text.lines();
-    let header = lines.next().ok_or("empty file (no header line)")?;
-    let columns: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
-    let mut rows = Vec::new();
-    for (i, line) in lines.enumerate() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != columns.len() {
-            return Err(format!(
-                "line {}: {} cells, the header has {}",
-                i + 2,
-                cells.len(),
-                columns.len()
-            ));
-        }
-        let row = cells
-            .iter()
-            .enumerate()
-            .map(|(j, c)| {
-                let c = c.trim();
-                if c.is_empty() || c.eq_ignore_ascii_case("nan") {
-                    Ok(f64::NAN)
-                } else {
-                    c.parse::<f64>().map_err(|_| {
-                        format!(
-                            "line {}, column '{}': '{c}' is not a number",
-                            i + 2,
-                            columns[j]
-                        )
-                    })
-                }
-            })
-            .collect::<Result<Vec<f64>, String>>()?;
-        rows.push(row);
-    }
-    Ok(History { columns, rows })
+    History::from_csv(text)
 }
 
 impl RunData {

@@ -47,22 +47,7 @@ pub fn run(vehicle_speed_kmh: f64, wind_speed_ms: f64, attack_angle_deg: f64) ->
     // Integrate x'' + 2ζω x' + ω² x = ω² ramp(t) (semi-implicit Euler).
     let mut x = 0.0;
     let mut xd = 0.0;
-    let mut columns = vec!["time_s".to_string()];
-    for b in ["carbody", "bogie1", "bogie2", "ws1", "ws2", "ws3", "ws4"] {
-        for d in ["y_mm", "z_mm", "roll_deg", "pitch_deg", "yaw_deg"] {
-            columns.push(format!("{b}_{d}"));
-        }
-    }
-    for w in 1..=4 {
-        for s in ["L", "R"] {
-            for q in ["P_kN", "Q_kN", "N_kN", "unloading", "ycon_mm", "rise_mm"] {
-                columns.push(format!("w{w}{s}_{q}"));
-            }
-        }
-    }
-    for q in ["ramp", "Fy_kN", "Fz_kN", "Mx_kNm", "My_kNm", "Mz_kNm"] {
-        columns.push(format!("aero_{q}"));
-    }
+    let columns = xwind_solver::channels::history_columns();
     let mut rows = Vec::new();
     let mut derailed: Option<f64> = None;
     let mut peaks = (0.0f64, 0.0f64, 0.0f64);

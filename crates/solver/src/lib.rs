@@ -17,6 +17,7 @@ pub use scenario::{Options, Scenario};
 pub mod outcome;
 pub use outcome::{CriterionResult, Outcome, RunStatus, Summary, CRITERIA};
 pub mod aero;
+pub mod channels;
 pub mod contact;
 pub mod criteria;
 pub mod equilibrium;

@@ -4,9 +4,10 @@
 use std::time::Instant;
 
 use crate::aero::{relative_wind, Aero};
+use crate::channels;
 use crate::contact::geometry::ContactGeometry;
 use crate::contact::wheel_rail::WheelRail;
-use crate::criteria::{Judge, JudgeSetup, StopWhen, WheelSample};
+use crate::criteria::{Judge, JudgeSetup, StopWhen};
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
 use crate::integrator::{Dynamics, Zhai, ZhaiState};
@@ -138,28 +139,6 @@ fn windward(scenario: &Scenario) -> Option<usize> {
     } else {
         Some(1)
     }
-}
-
-/// History column names with units.
-fn history_columns() -> Vec<String> {
-    let mut c = vec!["time_s".to_string()];
-    let names = ["carbody", "bogie1", "bogie2", "ws1", "ws2", "ws3", "ws4"];
-    for n in names {
-        for d in ["y_mm", "z_mm", "roll_deg", "pitch_deg", "yaw_deg"] {
-            c.push(format!("{n}_{d}"));
-        }
-    }
-    for w in 0..4 {
-        for s in ["L", "R"] {
-            for q in ["P_kN", "Q_kN", "N_kN", "unloading", "ycon_mm", "rise_mm"] {
-                c.push(format!("w{}{s}_{q}", w + 1));
-            }
-        }
-    }
-    for q in ["ramp", "Fy_kN", "Fz_kN", "Mx_kNm", "My_kNm", "Mz_kNm"] {
-        c.push(format!("aero_{q}"));
-    }
-    c
 }
 
 /// Validate the inputs and build the system, checking the time step against the model's explicit
@@ -381,7 +360,7 @@ impl Run {
         let zhai = Zhai::new(options.dt_s);
         let st = zhai.start(&mut sys, 0.0, eq.q.clone(), v0, eq.y.clone());
         let history = options.history_interval_s.map(|_| History {
-            columns: history_columns(),
+            columns: channels::history_columns(),
             rows: Vec::new(),
         });
         let rec_every = options
@@ -423,8 +402,9 @@ impl Run {
             let car_lat = st.q[ix(0, dof::Y)];
             if let (Some(h), Some(every)) = (self.history.as_mut(), self.rec_every) {
                 if self.step % every == 0 {
-                    h.rows
-                        .push(history_row(t, &st.q, self.judge.samples(), &self.p0, sys));
+                    let aero = (sys.wind_loads, sys.steady_wind);
+                    let row = channels::history_row(t, &st.q, self.judge.samples(), &self.p0, aero);
+                    h.rows.push(row);
                 }
             }
             if let Some(reason) = diverged(&st.q, &st.v, self.step % TRACK_CHECK_EVERY == 0) {
@@ -551,55 +531,6 @@ fn all_finite(x: &[f64]) -> bool {
     x.iter().fold(0u64, |bad, v| {
         bad | u64::from(v.to_bits() & EXPONENT == EXPONENT)
     }) == 0
-}
-
-fn history_row(
-    t: f64,
-    q: &[f64],
-    samples: &[[WheelSample; 2]; 4],
-    p0: &[[f64; 2]; 4],
-    sys: &CoupledSystem,
-) -> Vec<f64> {
-    let mut r = Vec::with_capacity(90);
-    r.push(t);
-    for b in 0..N_BODIES {
-        r.push(q[ix(b, dof::Y)] * 1e3);
-        r.push(q[ix(b, dof::Z)] * 1e3);
-        r.push(q[ix(b, dof::ROLL)].to_degrees());
-        r.push(q[ix(b, dof::PITCH)].to_degrees());
-        r.push(q[ix(b, dof::YAW)].to_degrees());
-    }
-    for w in 0..4 {
-        for s in 0..2 {
-            let x = &samples[w][s];
-            r.push(x.p / 1e3);
-            r.push(x.q / 1e3);
-            r.push(x.normal / 1e3);
-            r.push((p0[w][s] - x.p.max(0.0)) / p0[w][s]);
-            // NaN (no contact) is written as the sentinel below by the exporters; keep NaN-free here.
-            r.push(if x.contact_y[0].is_nan() {
-                f64::NAN
-            } else {
-                x.contact_y[0] * 1e3
-            });
-            r.push(x.rise * 1e3);
-        }
-    }
-    let w = sys.wind_loads;
-    let ramp = if sys.steady_wind.fy != 0.0 {
-        w.fy / sys.steady_wind.fy
-    } else {
-        0.0
-    };
-    r.extend([
-        ramp,
-        w.fy / 1e3,
-        w.fz / 1e3,
-        w.mx / 1e3,
-        w.my / 1e3,
-        w.mz / 1e3,
-    ]);
-    r
 }
 
 #[cfg(test)]
