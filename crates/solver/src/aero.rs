@@ -16,7 +16,7 @@
 //! last β (if it ends at 90°), β' = 180° − β with the pitch and yaw coefficients negated (flow from
 //! behind) — reached only when the wind's head component exceeds the train speed.
 
-use crate::model::AeroParams;
+use crate::model::{AeroParams, Model};
 
 /// Loads on the car body about its centre of mass, solver frame (N, N·m).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -173,6 +173,40 @@ impl Aero {
     /// Ramp factor ζ/L0 of Eq. 26 at time `t` for wind entry at `t_entry` and speed `v` (m/s).
     pub fn ramp(&self, t: f64, t_entry: f64, v: f64) -> f64 {
         (v * (t - t_entry) / self.car_length).clamp(0.0, 1.0)
+    }
+}
+
+/// The steady aerodynamic overturning moment of a model's car body about the leeward rail
+/// ([`Aero::lee_rail_moment`], Eqs. 26–33 without the ramp), as a function of the scenario's
+/// speeds. Sweeps interpolate it, instead of the wind speed, between grid points (see
+/// `xwind_sweep::warm`).
+#[derive(Debug, Clone)]
+pub struct SteadyOverturning {
+    aero: Aero,
+    half_contact_spacing_m: f64,
+}
+
+impl SteadyOverturning {
+    /// For the model's coefficients, car body and wheelset geometry (the leeward contact at the
+    /// nominal rolling circle).
+    pub fn new(model: &Model) -> SteadyOverturning {
+        let v = &model.vehicle;
+        SteadyOverturning {
+            aero: Aero::new(&model.aero, v.carbody.cog_height_m, v.layout.car_length_m),
+            half_contact_spacing_m: v.wheelset_geometry.half_back_to_back_m
+                + v.wheelset_geometry.rolling_circle_from_back_m,
+        }
+    }
+
+    /// Moment, N·m, at vehicle speed `vehicle_speed_kmh`, wind `wind_ms` (m/s) and attack angle
+    /// `attack_angle_deg`.
+    pub fn moment(&self, vehicle_speed_kmh: f64, wind_ms: f64, attack_angle_deg: f64) -> f64 {
+        let wind = relative_wind(
+            vehicle_speed_kmh / 3.6,
+            wind_ms,
+            attack_angle_deg.to_radians(),
+        );
+        self.aero.lee_rail_moment(wind, self.half_contact_spacing_m)
     }
 }
 

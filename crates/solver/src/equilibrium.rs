@@ -11,7 +11,7 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::system::{CoupledSystem, Track};
+use crate::system::CoupledSystem;
 use crate::vehicle::{dof, ix, N_BODIES, N_DOF};
 
 /// The equilibrium found.
@@ -119,10 +119,10 @@ pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibriu
         sys.update_rail_motion(t0, &full, &zeros);
         let before = sys.rail_motion;
         residual_norm = solve_vehicle(sys, &mut q)?;
-        match &sys.track {
-            Track::Rigid => break,
-            Track::Ballasted(tr) => {
-                let new = tr.static_solution(t0, &sys.rail_loads)?;
+        match sys.track.static_solution(t0, &sys.rail_loads) {
+            None => break,
+            Some(new) => {
+                let new = new?;
                 let full: Vec<f64> = q.iter().copied().chain(new.iter().copied()).collect();
                 let zeros = vec![0.0; full.len()];
                 q_track = new;

@@ -26,8 +26,8 @@ pub mod simulate;
 pub mod system;
 pub mod track;
 pub mod vehicle;
+pub use aero::SteadyOverturning;
 pub use criteria::{CriteriaSet, StopWhen};
 pub use simulate::{
     preflight, simulate, simulate_from, simulate_from_until, simulate_until, Prelude,
-    SteadyOverturning,
 };

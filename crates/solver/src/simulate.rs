@@ -3,131 +3,18 @@
 
 use std::time::Instant;
 
-use crate::aero::{relative_wind, Aero};
 use crate::channels;
-use crate::contact::geometry::ContactGeometry;
-use crate::contact::wheel_rail::WheelRail;
 use crate::criteria::{Judge, JudgeSetup, StopWhen};
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
 use crate::integrator::{Dynamics, Zhai, ZhaiState};
-use crate::model::{Model, TrackKind};
+use crate::model::Model;
 use crate::outcome::{
     AeroNote, History, ModelNote, Outcome, RunStats, RunStatus, StaticReport, Summary,
 };
-use crate::profiles;
 use crate::scenario::{Options, Scenario};
-use crate::system::{CoupledSystem, Track};
-use crate::track::ring::BallastedTrack;
-use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_BODIES, N_DOF};
-
-/// Build the coupled system for a model and scenario (no equilibrium yet).
-pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem, InputError> {
-    let c = &model.contact;
-    let t = &model.track;
-    let wheel = profiles::wheel_profile(&c.wheel_profile)?;
-    let rail = profiles::rail_profile(
-        &c.rail_profile,
-        t.gauge_m,
-        t.gauge_depth_m,
-        t.rail_cant,
-        t.rail.torsion_centre_depth_m,
-    )?;
-    let vehicle = Vehicle::new(&model.vehicle);
-    let rail_half = rail.centreline_y_m;
-    let geometry =
-        ContactGeometry::new(wheel, rail, vehicle.r0, vehicle.rolling_circle_half_spacing);
-    let contact = WheelRail::new(c, geometry);
-    let speed = scenario.speed_ms();
-    let track = match t.kind {
-        TrackKind::Rigid => Track::Rigid,
-        TrackKind::Ballasted => Track::Ballasted(Box::new(BallastedTrack::new(
-            t,
-            rail_half,
-            speed,
-            vehicle.wheelset_x,
-        )?)),
-    };
-    let aero = Aero::new(
-        &model.aero,
-        model.vehicle.carbody.cog_height_m,
-        model.vehicle.layout.car_length_m,
-    );
-    let wind = relative_wind(
-        speed,
-        scenario.wind_speed_ms,
-        scenario.attack_angle_deg.to_radians(),
-    );
-    let steady = aero.steady_loads(wind);
-    Ok(CoupledSystem::new(
-        vehicle,
-        track,
-        contact,
-        aero,
-        steady,
-        scenario.wind_entry_s,
-        speed,
-    ))
-}
-
-/// The steady aerodynamic overturning moment of a model's car body about the leeward rail
-/// ([`Aero::lee_rail_moment`], Eqs. 26–33 without the ramp), as a function of the scenario's
-/// speeds. Sweeps interpolate it, instead of the wind speed, between grid points (see
-/// `xwind_sweep::warm`).
-#[derive(Debug, Clone)]
-pub struct SteadyOverturning {
-    aero: Aero,
-    half_contact_spacing_m: f64,
-}
-
-impl SteadyOverturning {
-    /// For the model's coefficients, car body and wheelset geometry (the leeward contact at the
-    /// nominal rolling circle).
-    pub fn new(model: &Model) -> SteadyOverturning {
-        let v = &model.vehicle;
-        SteadyOverturning {
-            aero: Aero::new(&model.aero, v.carbody.cog_height_m, v.layout.car_length_m),
-            half_contact_spacing_m: v.wheelset_geometry.half_back_to_back_m
-                + v.wheelset_geometry.rolling_circle_from_back_m,
-        }
-    }
-
-    /// Moment, N·m, at vehicle speed `vehicle_speed_kmh`, wind `wind_ms` (m/s) and attack angle
-    /// `attack_angle_deg`.
-    pub fn moment(&self, vehicle_speed_kmh: f64, wind_ms: f64, attack_angle_deg: f64) -> f64 {
-        let wind = relative_wind(
-            vehicle_speed_kmh / 3.6,
-            wind_ms,
-            attack_angle_deg.to_radians(),
-        );
-        self.aero.lee_rail_moment(wind, self.half_contact_spacing_m)
-    }
-}
-
-/// Largest stable time step of Zhai's method for this system, s (undamped ω·Δt < 2 with a 20 %
-/// margin; series dampers Δt < τ).
-pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> f64 {
-    let p0 = sys.vehicle.weight_share();
-    let g = crate::contact::hertz::hertz_constant(
-        model.contact.hertz.coefficient,
-        model.contact.hertz.exponent,
-        sys.vehicle.r0,
-    );
-    // Contact stiffness at three times the static load (transient peaks), dP/dδ = 1.5·P^(1/3)/G.
-    let k = 1.5 * (3.0 * p0).powf(1.0 / 3.0) / g;
-    let ws = &sys.vehicle.bodies[3];
-    let s0 = sys.vehicle.rolling_circle_half_spacing;
-    let mut m = ws.mass.min(ws.inertia[0] / (s0 * s0));
-    let mut w_track: f64 = 0.0;
-    if let Track::Ballasted(tr) = &sys.track {
-        let mr = tr.point_modal_mass_kg();
-        m = 1.0 / (1.0 / m + 1.0 / mr);
-        w_track = tr.max_angular_frequency();
-    }
-    let w_contact = (k / m).sqrt();
-    let w = w_contact.max(w_track);
-    (1.6 / w).min(0.8 * sys.vehicle.min_damper_time_constant())
-}
+use crate::system::{build_system, stability_limit, CoupledSystem};
+use crate::vehicle::{dof, ix, wheelset_body, N_BODIES, N_DOF};
 
 /// Windward side for the wind direction: 0 left for α in (0°, 180°), 1 right for (180°, 360°).
 fn windward(scenario: &Scenario) -> Option<usize> {
@@ -275,11 +162,7 @@ pub fn simulate_from_until(
     let clock = Instant::now();
     scenario.validate()?;
     let mut run = prelude.run.clone();
-    run.sys.steady_wind = run.sys.aero.steady_loads(relative_wind(
-        scenario.speed_ms(),
-        scenario.wind_speed_ms,
-        scenario.attack_angle_deg.to_radians(),
-    ));
+    run.sys.set_wind(scenario);
     run.scenario = scenario.clone();
     run.advance(options, false, stop);
     Ok(run.finish(model, clock.elapsed().as_secs_f64()))

@@ -7,31 +7,85 @@
 //!
 //! State layout: q = [vehicle (35) | track], v likewise; y = the vehicle's series-damper strokes.
 
-use crate::aero::{Aero, BodyLoads};
+use crate::aero::{relative_wind, Aero, BodyLoads};
+use crate::contact::geometry::ContactGeometry;
 use crate::contact::geometry::WheelsetPose;
 use crate::contact::wheel_rail::{WheelContact, WheelRail, WheelsetMotion};
+use crate::error::InputError;
 use crate::integrator::Dynamics;
+use crate::model::{Model, TrackKind};
+use crate::profiles;
+use crate::scenario::Scenario;
 use crate::track::ring::BallastedTrack;
-use crate::track::{PerWheel, RailLoad, RailMotion};
+use crate::track::{PerWheel, RailLoad, RailMotion, RigidTrack, Track};
 use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_DOF};
 
-/// The track under the vehicle.
-#[derive(Debug, Clone)]
-pub enum Track {
-    /// Rails fixed in space.
-    Rigid,
-    /// Flexible ballasted track (periodic section under each bogie).
-    Ballasted(Box<BallastedTrack>),
+/// Build the coupled system for a model and scenario (no equilibrium yet).
+pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem, InputError> {
+    let c = &model.contact;
+    let t = &model.track;
+    let wheel = profiles::wheel_profile(&c.wheel_profile)?;
+    let rail = profiles::rail_profile(
+        &c.rail_profile,
+        t.gauge_m,
+        t.gauge_depth_m,
+        t.rail_cant,
+        t.rail.torsion_centre_depth_m,
+    )?;
+    let vehicle = Vehicle::new(&model.vehicle);
+    let rail_half = rail.centreline_y_m;
+    let geometry =
+        ContactGeometry::new(wheel, rail, vehicle.r0, vehicle.rolling_circle_half_spacing);
+    let contact = WheelRail::new(c, geometry);
+    let speed = scenario.speed_ms();
+    let track: Box<dyn Track> = match t.kind {
+        TrackKind::Rigid => Box::new(RigidTrack),
+        TrackKind::Ballasted => Box::new(BallastedTrack::new(
+            t,
+            rail_half,
+            speed,
+            vehicle.wheelset_x,
+        )?),
+    };
+    let aero = Aero::new(
+        &model.aero,
+        model.vehicle.carbody.cog_height_m,
+        model.vehicle.layout.car_length_m,
+    );
+    let mut sys = CoupledSystem::new(
+        vehicle,
+        track,
+        contact,
+        aero,
+        BodyLoads::default(),
+        scenario.wind_entry_s,
+        speed,
+    );
+    sys.set_wind(scenario);
+    Ok(sys)
 }
 
-impl Track {
-    /// Track coordinates.
-    pub fn n_dof(&self) -> usize {
-        match self {
-            Track::Rigid => 0,
-            Track::Ballasted(t) => t.n_dof(),
-        }
+/// Largest stable time step of Zhai's method for this system, s (undamped ω·Δt < 2 with a 20 %
+/// margin; series dampers Δt < τ).
+pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> f64 {
+    let p0 = sys.vehicle.weight_share();
+    let g = crate::contact::hertz::hertz_constant(
+        model.contact.hertz.coefficient,
+        model.contact.hertz.exponent,
+        sys.vehicle.r0,
+    );
+    // Contact stiffness at three times the static load (transient peaks), dP/dδ = 1.5·P^(1/3)/G.
+    let k = 1.5 * (3.0 * p0).powf(1.0 / 3.0) / g;
+    let ws = &sys.vehicle.bodies[wheelset_body(0)];
+    let s0 = sys.vehicle.rolling_circle_half_spacing;
+    let mut m = ws.mass.min(ws.inertia[0] / (s0 * s0));
+    if let Some(mr) = sys.track.point_modal_mass_kg() {
+        m = 1.0 / (1.0 / m + 1.0 / mr);
     }
+    let w_track = sys.track.max_angular_frequency();
+    let w_contact = (k / m).sqrt();
+    let w = w_contact.max(w_track);
+    (1.6 / w).min(0.8 * sys.vehicle.min_damper_time_constant())
 }
 
 /// Mirror a right-wheel-frame quantity to the left wheel (y → −y; roll, yaw change sign).
@@ -116,7 +170,7 @@ pub struct CoupledSystem {
     /// Vehicle.
     pub vehicle: Vehicle,
     /// Track.
-    pub track: Track,
+    pub track: Box<dyn Track>,
     /// Contact model (right-wheel frame; left wheels are mirrored).
     pub contact: WheelRail,
     /// Aerodynamics.
@@ -193,7 +247,7 @@ impl CoupledSystem {
     /// Assemble.
     pub fn new(
         vehicle: Vehicle,
-        track: Track,
+        track: Box<dyn Track>,
         contact: WheelRail,
         aero: Aero,
         steady_wind: BodyLoads,
@@ -220,14 +274,21 @@ impl CoupledSystem {
         }
     }
 
+    /// Set the steady aerodynamic loads F0 of the scenario's wind (relative wind, Eqs. 32–33, then
+    /// the coefficients, Eqs. 27–31); the ramp of Eq. 26 scales them at every evaluation.
+    pub fn set_wind(&mut self, scenario: &Scenario) {
+        let wind = relative_wind(
+            scenario.speed_ms(),
+            scenario.wind_speed_ms,
+            scenario.attack_angle_deg.to_radians(),
+        );
+        self.steady_wind = self.aero.steady_loads(wind);
+    }
+
     /// Rail motion under every wheel for the track state (zero for a rigid track).
     pub fn update_rail_motion(&mut self, t: f64, q: &[f64], v: &[f64]) {
-        match &mut self.track {
-            Track::Rigid => self.rail_motion = [[RailMotion::default(); 2]; 4],
-            Track::Ballasted(tr) => {
-                tr.rail_motion(t, &q[N_DOF..], &v[N_DOF..], &mut self.rail_motion)
-            }
-        }
+        self.track
+            .rail_motion(t, &q[N_DOF..], &v[N_DOF..], &mut self.rail_motion);
     }
 
     /// Evaluate all wheel–rail contacts for vehicle state (q, v) with the current rail motion; adds
@@ -335,15 +396,13 @@ impl Dynamics for CoupledSystem {
             a[i] = force[i] * self.vehicle.inv_mass[i];
         }
         self.force = force;
-        if let Track::Ballasted(tr) = &mut self.track {
-            tr.accelerations(
-                t,
-                &q[N_DOF..],
-                &v[N_DOF..],
-                &self.rail_loads,
-                &mut a[N_DOF..],
-            );
-        }
+        self.track.accelerations(
+            t,
+            &q[N_DOF..],
+            &v[N_DOF..],
+            &self.rail_loads,
+            &mut a[N_DOF..],
+        );
     }
 }
 
@@ -359,7 +418,7 @@ mod tests {
         // Jacobian, gives the same forces, contacts and rail loads as a fresh system each time.
         let model = Model::default_model().with_track(TrackKind::Ballasted);
         let sc = Scenario::default();
-        let mut sys = crate::simulate::build_system(&model, &sc).unwrap();
+        let mut sys = build_system(&model, &sc).unwrap();
         sys.contact_scan_interval = 1;
         sys.creep_on = false;
         let mut q = [0.0; N_DOF];
@@ -377,7 +436,7 @@ mod tests {
         for qk in &perturbed {
             let mut a = [0.0; N_DOF];
             sys.vehicle_residual(qk, &y, &mut a);
-            let mut fresh = crate::simulate::build_system(&model, &sc).unwrap();
+            let mut fresh = build_system(&model, &sc).unwrap();
             fresh.contact_scan_interval = 1;
             fresh.creep_on = false;
             let mut b = [0.0; N_DOF];

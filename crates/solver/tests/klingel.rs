@@ -8,7 +8,7 @@ use xwind_solver::contact::geometry::{GapPoint, MAX_POINTS};
 use xwind_solver::contact::wheel_rail::{WheelContact, WheelRail};
 use xwind_solver::integrator::{Dynamics, Zhai};
 use xwind_solver::model::Model;
-use xwind_solver::simulate::build_system;
+use xwind_solver::system::build_system;
 use xwind_solver::system::wheelset_contact;
 use xwind_solver::track::{RailLoad, RailMotion};
 use xwind_solver::vehicle::dof;

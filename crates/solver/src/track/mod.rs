@@ -6,8 +6,11 @@
 //!
 //! Wheel order everywhere: wheelset 0..4 (front to rear), side 0 = left, 1 = right.
 
+mod contract;
 pub mod ring;
 pub mod timoshenko;
+
+pub use contract::{RigidTrack, Track};
 
 /// Motion of one rail's cross-section at a wheel's longitudinal position, in the track frame
 /// (y right, z down, roll about x by the right-hand rule), at the rail's torsion (shear) centre.
