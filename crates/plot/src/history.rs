@@ -6,7 +6,7 @@ use std::path::Path;
 
 use serde_json::Value;
 use xwind_solver::outcome::{History, Limit, Summary};
-use xwind_solver::RunStatus;
+use xwind_solver::{Criterion, RunStatus};
 
 use crate::caption::Provenance;
 use crate::draw::num;
@@ -114,7 +114,7 @@ impl RunData {
 
     /// The Z_up limit from the summary, mm (`wheel_rise`), if it is a single upper limit.
     pub fn wheel_rise_limit_mm(&self) -> Option<f64> {
-        let c = self.summary.criteria.get("wheel_rise")?;
+        let c = self.summary.criterion(Criterion::WheelRise)?;
         match c.limit {
             Limit::Upper(v) if c.unit == "m" => Some(v * 1e3),
             Limit::Upper(v) => Some(v),
@@ -122,11 +122,15 @@ impl RunData {
         }
     }
 
-    /// The ΔV/V limit from the summary (default 0.8).
+    /// The ΔV/V limit from the summary (the default model's when it states none).
     pub fn unloading_limit(&self) -> f64 {
-        match self.summary.criteria.get("unloading").map(|c| c.limit) {
+        match self
+            .summary
+            .criterion(Criterion::Unloading)
+            .map(|c| c.limit)
+        {
             Some(Limit::Upper(v)) => v,
-            _ => 0.8,
+            _ => crate::study::default_limits().0,
         }
     }
 }

@@ -39,9 +39,7 @@ pub use detect::plot_dir;
 pub use error::PlotError;
 pub use history::{label_runs, parse_history_csv, read_history_csv, windward_side, RunData};
 pub use maps::boundary_maps;
-pub use study::{
-    fig10_study_angle, fig11_study_speed_wind, plot_study, Cube, StudyData, StudyValues,
-};
+pub use study::{fig10_study_angle, fig11_study_speed_wind, plot_study, StudyData, StudyValues};
 pub use style::{criterion_style, CriterionStyle, Marker, CRITERION_STYLES};
 pub use sweep_figs::{fig12_boundaries, fig13_surfaces, plot_boundaries, SweepAxis};
 pub use timehist::{fig6_carbody, fig7_normal_forces, fig8_unloading, fig9_wheel_rise, plot_runs};

@@ -3,16 +3,17 @@
 //! with the limit contour drawn bold and as 3-D surfaces, Z_up clipped at its limit as the paper
 //! does (§4.3).
 //!
-//! The file is read as plain JSON (not the sweep crate's types) and tolerantly: the axes under
-//! `axes` (or `grid` + `study`), the criteria under `results` (or `criteria`), each with
-//! `values` (or `min`/`max`), `limit` and `unit`; the run outcomes under `outcome.status` (or
-//! `status`). `null` is a value that does not exist (diverged, not evaluable) and leaves a gap.
+//! The file is read through the sweep crate's [`Study`], the one reader of `study.json`. `null` is
+//! a value that does not exist (diverged, not evaluable) and leaves a gap.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
-use serde_json::Value;
+use xwind_solver::criteria::LMA_WHEEL_RISE_M;
+use xwind_solver::outcome::Limit;
+use xwind_solver::Criterion;
+use xwind_sweep::{Study, StudyRunStatus};
 
 use crate::caption::{caption_height, draw_caption, draw_title, Provenance};
 use crate::contour::level_segments;
@@ -23,10 +24,14 @@ use crate::maps::{colorbar, map_panel, viridis, Cell, MapPanel};
 use crate::projection::{draw_faces, shade, tick_digits, ticks, Face, View};
 use crate::style::{font, run_color, Marker, LIMIT_COLOR};
 
-/// Values `[speed][angle][wind]`; NaN where the file has `null`.
-pub type Cube = Vec<Vec<Vec<f64>>>;
+/// The two criteria of the paper's studies (§4.2–4.3).
+const UNLOADING: &str = Criterion::Unloading.key();
+const WHEEL_RISE: &str = Criterion::WheelRise.key();
 
-/// One criterion of a study.
+/// Values `[speed][angle][wind]` as drawn: NaN where the study has `null` (a gap).
+type Grid = Vec<Vec<Vec<f64>>>;
+
+/// One criterion of a study, as the figures draw it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyValues {
     /// Unit of the values (`-` for ratios).
@@ -35,15 +40,16 @@ pub struct StudyValues {
     pub limit: Option<f64>,
     /// Allowed band `[min, max]` (contact position).
     pub band: Option<[f64; 2]>,
-    /// Extreme value of each run (for a band criterion: empty).
-    pub values: Cube,
+    /// Extreme value of each run `[speed][angle][wind]`, NaN for none (empty for a band).
+    pub values: Vec<Vec<Vec<f64>>>,
     /// Smallest value of each run (band criteria).
-    pub min: Cube,
+    pub min: Vec<Vec<Vec<f64>>>,
     /// Largest value of each run (band criteria).
-    pub max: Cube,
+    pub max: Vec<Vec<Vec<f64>>>,
 }
 
-/// A parameter study as read from `study.json`.
+/// A parameter study as the figures draw it: a view of [`xwind_sweep::Study`] (the one reader
+/// of `study.json`) with `null` as NaN.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyData {
     /// Study name.
@@ -58,146 +64,63 @@ pub struct StudyData {
     pub winds: Vec<f64>,
     /// Criteria by key.
     pub criteria: BTreeMap<String, StudyValues>,
-    /// Run outcome `[speed][angle][wind]`: `completed`, `derailed`, `diverged` (empty if absent).
-    pub status: Vec<Vec<Vec<String>>>,
+    /// Run outcome `[speed][angle][wind]`.
+    pub status: Vec<Vec<Vec<StudyRunStatus>>>,
 }
 
-fn numbers(v: Option<&Value>) -> Option<Vec<f64>> {
-    v?.as_array()?.iter().map(Value::as_f64).collect()
+/// `null` as NaN (an absent array stays empty).
+fn gaps(c: Option<&xwind_sweep::Cube<Option<f64>>>) -> Grid {
+    c.map_or_else(Vec::new, |c| {
+        c.iter()
+            .map(|s| {
+                s.iter()
+                    .map(|w| w.iter().map(|x| x.unwrap_or(f64::NAN)).collect())
+                    .collect()
+            })
+            .collect()
+    })
 }
 
-fn cube(v: Option<&Value>, dims: (usize, usize, usize)) -> Result<Cube, String> {
-    let Some(v) = v else {
-        return Ok(Vec::new());
-    };
-    let err = || {
-        format!(
-            "an array [{}][{}][{}] of numbers or null",
-            dims.0, dims.1, dims.2
-        )
-    };
-    let a = v.as_array().ok_or_else(err)?;
-    if a.len() != dims.0 {
-        return Err(err());
+impl From<&Study> for StudyData {
+    fn from(st: &Study) -> StudyData {
+        let criteria = st
+            .results
+            .iter()
+            .map(|(key, c)| {
+                let (limit, band) = match c.limit {
+                    Some(Limit::Upper(l)) => (Some(l), None),
+                    Some(Limit::Band(b)) => (None, Some(b)),
+                    Some(Limit::None) | None => (None, None),
+                };
+                let values = StudyValues {
+                    unit: c.unit.clone(),
+                    limit,
+                    band,
+                    values: gaps(c.values.as_ref()),
+                    min: gaps(c.min.as_ref()),
+                    max: gaps(c.max.as_ref()),
+                };
+                (key.clone(), values)
+            })
+            .collect();
+        StudyData {
+            name: st.name.clone(),
+            aero_estimate: st.aero_estimate,
+            speeds: st.axes.vehicle_speed_kmh.clone(),
+            angles: st.axes.attack_angle_deg.clone(),
+            winds: st.axes.wind_speed_ms.clone(),
+            criteria,
+            status: st.outcome.status.clone(),
+        }
     }
-    a.iter()
-        .map(|s| {
-            let s = s.as_array().ok_or_else(err)?;
-            if s.len() != dims.1 {
-                return Err(err());
-            }
-            s.iter()
-                .map(|w| {
-                    let w = w.as_array().ok_or_else(err)?;
-                    if w.len() != dims.2 {
-                        return Err(err());
-                    }
-                    Ok(w.iter().map(|x| x.as_f64().unwrap_or(f64::NAN)).collect())
-                })
-                .collect()
-        })
-        .collect()
 }
 
 impl StudyData {
-    /// Parse the JSON value of a `study.json`.
-    pub fn from_value(v: &Value) -> Result<StudyData, String> {
-        let axes = v.get("axes").or_else(|| v.get("grid")).unwrap_or(v);
-        let speeds = numbers(axes.get("vehicle_speed_kmh")).ok_or("no axis 'vehicle_speed_kmh'")?;
-        let angles = numbers(axes.get("attack_angle_deg")).ok_or("no axis 'attack_angle_deg'")?;
-        let winds = numbers(axes.get("wind_speed_ms"))
-            .or_else(|| numbers(v.pointer("/study/wind_speed_ms")))
-            .ok_or("no axis 'wind_speed_ms'")?;
-        let dims = (speeds.len(), angles.len(), winds.len());
-        let results = v
-            .get("results")
-            .or_else(|| v.get("criteria").filter(|c| c.is_object()))
-            .and_then(Value::as_object)
-            .ok_or("no 'results' object")?;
-        let mut criteria = BTreeMap::new();
-        for (key, c) in results {
-            let (limit, band) = match c.get("limit") {
-                Some(Value::Number(n)) => (n.as_f64(), None),
-                Some(Value::Array(a)) if a.len() == 2 => {
-                    (None, a[0].as_f64().zip(a[1].as_f64()).map(|(a, b)| [a, b]))
-                }
-                _ => (None, None),
-            };
-            let ctx = |e: String| format!("results.{key}: {e}");
-            criteria.insert(
-                key.clone(),
-                StudyValues {
-                    unit: c
-                        .get("unit")
-                        .and_then(Value::as_str)
-                        .unwrap_or("")
-                        .to_string(),
-                    limit,
-                    band,
-                    values: cube(c.get("values"), dims).map_err(ctx)?,
-                    min: cube(c.get("min"), dims).map_err(ctx)?,
-                    max: cube(c.get("max"), dims).map_err(ctx)?,
-                },
-            );
-        }
-        let status = v
-            .pointer("/outcome/status")
-            .or_else(|| v.get("status"))
-            .and_then(Value::as_array)
-            .map(|a| {
-                a.iter()
-                    .map(|s| {
-                        s.as_array()
-                            .map(|s| {
-                                s.iter()
-                                    .map(|w| {
-                                        w.as_array()
-                                            .map(|w| {
-                                                w.iter()
-                                                    .map(|x| {
-                                                        x.as_str()
-                                                            .or_else(|| {
-                                                                x.get("status")
-                                                                    .and_then(Value::as_str)
-                                                            })
-                                                            .unwrap_or("")
-                                                            .to_string()
-                                                    })
-                                                    .collect()
-                                            })
-                                            .unwrap_or_default()
-                                    })
-                                    .collect()
-                            })
-                            .unwrap_or_default()
-                    })
-                    .collect()
-            })
-            .unwrap_or_default();
-        Ok(StudyData {
-            name: v
-                .get("name")
-                .and_then(Value::as_str)
-                .unwrap_or("study")
-                .to_string(),
-            aero_estimate: v
-                .get("aero_estimate")
-                .and_then(Value::as_bool)
-                .unwrap_or(false),
-            speeds,
-            angles,
-            winds,
-            criteria,
-            status,
-        })
-    }
-
-    /// Read a `study.json` file.
+    /// Read a `study.json` file ([`Study::read`]).
     pub fn read(path: &Path) -> Result<StudyData, PlotError> {
         let text = std::fs::read_to_string(path).map_err(|e| PlotError::io(path, e))?;
-        let v: Value =
-            serde_json::from_str(&text).map_err(|e| PlotError::parse(path, e.to_string()))?;
-        StudyData::from_value(&v).map_err(|m| PlotError::parse(path, m))
+        let st = Study::from_json(&text).map_err(|m| PlotError::parse(path, m))?;
+        Ok(StudyData::from(&st))
     }
 
     fn value(&self, key: &str, s: usize, a: usize, w: usize) -> f64 {
@@ -207,12 +130,8 @@ impl StudyData {
             .unwrap_or(f64::NAN)
     }
 
-    fn status_of(&self, s: usize, a: usize, w: usize) -> &str {
-        self.status
-            .get(s)
-            .and_then(|x| x.get(a))
-            .and_then(|x| x.get(w))
-            .map_or("", String::as_str)
+    fn status_of(&self, s: usize, a: usize, w: usize) -> Option<StudyRunStatus> {
+        self.status.get(s)?.get(a)?.get(w).copied()
     }
 
     fn limit(&self, key: &str, default: f64) -> (f64, bool) {
@@ -223,10 +142,12 @@ impl StudyData {
     }
 }
 
-/// Z_up limit of the paper (LMA profile), mm: used only when study.json states none.
-const ZUP_DEFAULT_MM: f64 = 28.272;
-/// ΔV/V limit of the paper: used only when study.json states none.
-const UNLOADING_DEFAULT: f64 = 0.8;
+/// The ΔV/V limit of the default model and the paper's Z_up limit for the LMA wheel (mm), used
+/// only when a file states none.
+pub(crate) fn default_limits() -> (f64, f64) {
+    let unloading = xwind_solver::Model::default_model().criteria.unloading;
+    (unloading, LMA_WHEEL_RISE_M * 1e3)
+}
 
 /// Fig. 10: max ΔV/V (a) and max Z_up (b) vs α_w, one curve per wind speed, at speed index
 /// `speed`, with the limit lines. Writes `fig10_vs_angle.svg` (`_at_<V>kmh` appended when the
@@ -243,7 +164,7 @@ pub fn fig10_study_angle(
             "needs at least two attack angles",
         ));
     }
-    for k in ["unloading", "wheel_rise"] {
+    for k in [UNLOADING, WHEEL_RISE] {
         if !st.criteria.contains_key(k) {
             return Err(PlotError::data(
                 "Fig. 10",
@@ -251,8 +172,8 @@ pub fn fig10_study_angle(
             ));
         }
     }
-    let (lim_u, known_u) = st.limit("unloading", UNLOADING_DEFAULT);
-    let (lim_z, known_z) = st.limit("wheel_rise", ZUP_DEFAULT_MM);
+    let (lim_u, known_u) = st.limit(UNLOADING, default_limits().0);
+    let (lim_z, known_z) = st.limit(WHEEL_RISE, default_limits().1);
     let file = if st.speeds.len() > 1 {
         format!(
             "fig10_vs_angle_at_{}kmh.svg",
@@ -280,8 +201,9 @@ pub fn fig10_study_angle(
         Swatch::Line(Stroke::solid(LIMIT_COLOR, 2), None),
         "limit",
     ));
-    let any_derailed = (0..st.angles.len())
-        .any(|a| (0..st.winds.len()).any(|w| st.status_of(speed, a, w) == "derailed"));
+    let any_derailed = (0..st.angles.len()).any(|a| {
+        (0..st.winds.len()).any(|w| st.status_of(speed, a, w) == Some(StudyRunStatus::Derailed))
+    });
     if any_derailed {
         rows.push(LegendRow::new(
             Swatch::Marker(Marker::Star, RGBColor(0x33, 0x33, 0x33), true),
@@ -295,8 +217,8 @@ pub fn fig10_study_angle(
     if !known_u || !known_z {
         notes.push(format!(
             "Limits not stated in study.json; the paper's are drawn (ΔV/V = {}, Z_{{up}} = {} mm).",
-            draw::num(UNLOADING_DEFAULT, 2),
-            draw::num(ZUP_DEFAULT_MM, 3)
+            draw::num(default_limits().0, 2),
+            draw::num(default_limits().1, 3)
         ));
     }
     let (fw, fh) = (1000u32, 760u32);
@@ -315,13 +237,13 @@ pub fn fig10_study_angle(
         let xr = (st.angles[0] - x_pad, st.angles[st.angles.len() - 1] + x_pad);
         for (k, (key, ylabel, lim, ptitle)) in [
             (
-                "unloading",
+                UNLOADING,
                 "max ΔV/V",
                 lim_u,
                 "(a) wheel unloading ratio ΔV/V",
             ),
             (
-                "wheel_rise",
+                WHEEL_RISE,
                 "max Z_{up} (mm)",
                 lim_z,
                 "(b) wheel rise Z_{up}",
@@ -370,7 +292,7 @@ pub fn fig10_study_angle(
                     .collect();
                 f.line(area, &pts, Stroke::solid(run_color(w), 2))?;
                 for (a, p) in pts.iter().enumerate() {
-                    let derailed = st.status_of(speed, a, w) == "derailed";
+                    let derailed = st.status_of(speed, a, w) == Some(StudyRunStatus::Derailed);
                     let m = if derailed {
                         Marker::Star
                     } else {
@@ -402,7 +324,7 @@ pub fn fig11_study_speed_wind(
             "needs at least two vehicle speeds and two wind speeds",
         ));
     }
-    for k in ["unloading", "wheel_rise"] {
+    for k in [UNLOADING, WHEEL_RISE] {
         if !st.criteria.contains_key(k) {
             return Err(PlotError::data(
                 "Fig. 11",
@@ -410,8 +332,8 @@ pub fn fig11_study_speed_wind(
             ));
         }
     }
-    let (lim_u, _) = st.limit("unloading", UNLOADING_DEFAULT);
-    let (lim_z, known_z) = st.limit("wheel_rise", ZUP_DEFAULT_MM);
+    let (lim_u, _) = st.limit(UNLOADING, default_limits().0);
+    let (lim_z, known_z) = st.limit(WHEEL_RISE, default_limits().1);
     let suffix = if st.angles.len() > 1 {
         format!("_at_{}deg", draw::num(st.angles[angle], 1))
     } else {
@@ -426,8 +348,8 @@ pub fn fig11_study_speed_wind(
             })
             .collect()
     };
-    let du = raw("unloading");
-    let zu = raw("wheel_rise");
+    let du = raw(UNLOADING);
+    let zu = raw(WHEEL_RISE);
     let zc: Vec<Vec<f64>> = zu
         .iter()
         .map(|r| r.iter().map(|v| v.min(lim_z)).collect())
@@ -608,7 +530,7 @@ pub fn plot_study(
     out_dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
     let mut out = Vec::new();
-    let has = st.criteria.contains_key("unloading") && st.criteria.contains_key("wheel_rise");
+    let has = st.criteria.contains_key(UNLOADING) && st.criteria.contains_key(WHEEL_RISE);
     if !has {
         return Ok(out);
     }

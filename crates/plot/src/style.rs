@@ -3,6 +3,7 @@
 //! sizes. Colours follow Paul Tol's and Okabe–Ito's colour-blind-safe palettes.
 
 use plotters::style::RGBColor;
+use xwind_solver::Criterion;
 
 /// Marker shapes. All are closed outlines, so each can be drawn filled (a value) or open (a bound,
 /// e.g. "not reached below U_max").
@@ -35,9 +36,9 @@ pub enum Marker {
 /// How one criterion is drawn and named.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CriterionStyle {
-    /// Criterion key (`nadal`, …, `derailment`), as in files and on the command line.
+    /// Criterion key ([`Criterion::key`]), as in files and on the command line.
     pub key: &'static str,
-    /// Name as in the paper, with `_{…}` marking a subscript (drawn as one in the SVG).
+    /// Name as in the paper ([`Criterion::symbol`]), with `_{…}` marking a subscript.
     pub name: &'static str,
     /// Line and marker colour.
     pub color: RGBColor,
@@ -47,85 +48,90 @@ pub struct CriterionStyle {
     pub line_width: u32,
 }
 
-/// The table, in the paper's order (§3), then `derailment`.
+/// A style for `criterion`: its key and paper symbol from the solver's catalogue.
+const fn style(
+    criterion: Criterion,
+    color: RGBColor,
+    marker: Marker,
+    line_width: u32,
+) -> CriterionStyle {
+    CriterionStyle {
+        key: criterion.key(),
+        name: criterion.symbol(),
+        color,
+        marker,
+        line_width,
+    }
+}
+
+/// The table, in the paper's order (§3), then `derailment` (the order of [`Criterion::ALL`]).
 pub const CRITERION_STYLES: [CriterionStyle; 11] = [
-    CriterionStyle {
-        key: "nadal",
-        name: "L/V",
-        color: RGBColor(0x33, 0x22, 0x88),
-        marker: Marker::Circle,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "axle_sum",
-        name: "(L/V)_{s}",
-        color: RGBColor(0x3A, 0x9B, 0xC8),
-        marker: Marker::Square,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "lv_time",
-        name: "T_{[L/V>0.8]}",
-        color: RGBColor(0x44, 0xAA, 0x99),
-        marker: Marker::TriangleUp,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "lv_distance",
-        name: "Dis_{[L/V>0.8]}",
-        color: RGBColor(0x11, 0x77, 0x33),
-        marker: Marker::TriangleDown,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "bogie_side",
-        name: "(L/V)_{B}",
-        color: RGBColor(0x99, 0x99, 0x33),
-        marker: Marker::Diamond,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "prudhomme",
-        name: "F_{ys}",
-        color: RGBColor(0xB0, 0x8C, 0x00),
-        marker: Marker::Hexagon,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "unloading",
-        name: "ΔV/V",
-        color: RGBColor(0xEE, 0x77, 0x33),
-        marker: Marker::Pentagon,
-        line_width: 4,
-    },
-    CriterionStyle {
-        key: "overturning",
-        name: "V_{D}/V_{0}",
-        color: RGBColor(0x88, 0x22, 0x55),
-        marker: Marker::TriangleRight,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "wheel_rise",
-        name: "Z_{up}",
-        color: RGBColor(0xAA, 0x44, 0x99),
-        marker: Marker::Cross,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "contact_position",
-        name: "y_{con}",
-        color: RGBColor(0x00, 0x66, 0xCC),
-        marker: Marker::Plus,
-        line_width: 2,
-    },
-    CriterionStyle {
-        key: "derailment",
-        name: "derailment",
-        color: RGBColor(0x00, 0x00, 0x00),
-        marker: Marker::Star,
-        line_width: 4,
-    },
+    style(
+        Criterion::Nadal,
+        RGBColor(0x33, 0x22, 0x88),
+        Marker::Circle,
+        2,
+    ),
+    style(
+        Criterion::AxleSum,
+        RGBColor(0x3A, 0x9B, 0xC8),
+        Marker::Square,
+        2,
+    ),
+    style(
+        Criterion::LvTime,
+        RGBColor(0x44, 0xAA, 0x99),
+        Marker::TriangleUp,
+        2,
+    ),
+    style(
+        Criterion::LvDistance,
+        RGBColor(0x11, 0x77, 0x33),
+        Marker::TriangleDown,
+        2,
+    ),
+    style(
+        Criterion::BogieSide,
+        RGBColor(0x99, 0x99, 0x33),
+        Marker::Diamond,
+        2,
+    ),
+    style(
+        Criterion::Prudhomme,
+        RGBColor(0xB0, 0x8C, 0x00),
+        Marker::Hexagon,
+        2,
+    ),
+    style(
+        Criterion::Unloading,
+        RGBColor(0xEE, 0x77, 0x33),
+        Marker::Pentagon,
+        4,
+    ),
+    style(
+        Criterion::Overturning,
+        RGBColor(0x88, 0x22, 0x55),
+        Marker::TriangleRight,
+        2,
+    ),
+    style(
+        Criterion::WheelRise,
+        RGBColor(0xAA, 0x44, 0x99),
+        Marker::Cross,
+        2,
+    ),
+    style(
+        Criterion::ContactPosition,
+        RGBColor(0x00, 0x66, 0xCC),
+        Marker::Plus,
+        2,
+    ),
+    style(
+        Criterion::Derailment,
+        RGBColor(0x00, 0x00, 0x00),
+        Marker::Star,
+        4,
+    ),
 ];
 
 /// The style of a criterion key; `None` for an unknown key.
@@ -227,8 +233,8 @@ mod tests {
 
     #[test]
     fn every_criterion_has_a_style_and_they_are_distinct() {
-        for key in xwind_solver::CRITERIA {
-            assert!(criterion_style(key).is_some(), "no style for {key}");
+        for (c, s) in Criterion::ALL.iter().zip(&CRITERION_STYLES) {
+            assert_eq!(s.key, c.key(), "the table is in the catalogue's order");
         }
         for (i, a) in CRITERION_STYLES.iter().enumerate() {
             for b in &CRITERION_STYLES[i + 1..] {

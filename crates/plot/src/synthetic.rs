@@ -12,6 +12,7 @@ use xwind_solver::outcome::{
     AeroNote, CriterionResult, DerailmentMode, DerailmentReport, History, Limit, Peaks, RunStats,
     StaticReport, Summary,
 };
+use xwind_solver::Criterion;
 use xwind_solver::{RunStatus, Scenario};
 
 use crate::caption::Provenance;
@@ -156,8 +157,13 @@ pub fn run(vehicle_speed_kmh: f64, wind_speed_ms: f64, attack_angle_deg: f64) ->
         margin: Some(value / limit - 1.0),
         note: None,
     };
-    criteria.insert("unloading".to_string(), crit(max_unl, 0.8, "-"));
-    criteria.insert("wheel_rise".to_string(), crit(max_rise, 28.272, "mm"));
+    let (unloading_limit, rise_limit_mm) = crate::study::default_limits();
+    for (c, value, limit) in [
+        (Criterion::Unloading, max_unl, unloading_limit),
+        (Criterion::WheelRise, max_rise, rise_limit_mm),
+    ] {
+        criteria.insert(c.key().to_string(), crit(value, limit, c.unit()));
+    }
     let summary = Summary {
         scenario,
         model: xwind_solver::outcome::ModelNote {

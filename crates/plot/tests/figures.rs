@@ -349,16 +349,26 @@ fn studies_give_figs_10_and_11() {
 }
 
 #[test]
-fn a_tolerant_study_parser_reads_nulls_as_gaps() {
+fn a_study_with_nulls_draws_them_as_gaps() {
     let dir = scratch("study-null");
     let json = r#"{
-      "schema": "xwind.study/1", "name": "hand", "aero_estimate": true,
+      "schema": "xwind.study/1", "name": "hand", "config_hash": "fnv1a64:0", "aero_estimate": true,
       "axes": { "vehicle_speed_kmh": [300], "attack_angle_deg": [60, 90, 120], "wind_speed_ms": [16, 24] },
-      "outcome": { "status": [[["completed", "derailed"], ["completed", "diverged"], ["completed", "completed"]]] },
+      "criteria": ["unloading", "wheel_rise", "contact_position"],
+      "totals": { "runs": 6, "completed": 4, "derailed": 1, "diverged": 1 },
+      "outcome": {
+        "status": [[["completed", "derailed"], ["completed", "diverged"], ["completed", "completed"]]],
+        "derailed_at_s": [[[null, 1.2], [null, null], [null, null]]],
+        "derailment_mode": [[[null, "overturning"], [null, null], [null, null]]],
+        "diverged_at_s": [[[null, null], [null, 0.9], [null, null]]]
+      },
       "results": {
-        "unloading": { "unit": "-", "limit": 0.8, "values": [[[0.5, 1.0], [0.6, null], [0.4, 0.9]]] },
-        "wheel_rise": { "unit": "mm", "limit": 28.272, "values": [[[0.3, 120.0], [0.5, null], [0.2, 12.0]]] },
-        "contact_position": { "unit": "mm", "limit": [-38.875, 57.0], "min": [[[-5, -30], [-6, null], [-4, -20]]], "max": [[[1, 2], [1, null], [1, 2]]] }
+        "unloading": { "unit": "-", "limit": 0.8, "values": [[[0.5, 1.0], [0.6, null], [0.4, 0.9]]],
+          "exceeded": [[[false, true], [false, null], [false, true]]] },
+        "wheel_rise": { "unit": "mm", "limit": 28.272, "values": [[[0.3, 120.0], [0.5, null], [0.2, 12.0]]],
+          "exceeded": [[[false, true], [false, null], [false, false]]] },
+        "contact_position": { "unit": "mm", "limit": [-38.875, 57.0], "min": [[[-5, -30], [-6, null], [-4, -20]]],
+          "max": [[[1, 2], [1, null], [1, 2]]], "exceeded": [[[false, false], [false, null], [false, false]]] }
       }
     }"#;
     std::fs::write(dir.0.join("study.json"), json).unwrap();
@@ -390,4 +400,13 @@ fn a_malformed_history_is_a_parse_error_naming_the_line() {
     std::fs::write(&p, text).unwrap();
     let e = plot_dir(&dir.0).unwrap_err().to_string();
     assert!(e.contains("history.csv") && e.contains("line"), "{e}");
+}
+
+#[test]
+fn a_study_json_not_of_the_schema_is_a_parse_error_naming_the_file() {
+    let dir = scratch("study-bad");
+    let json = r#"{"name": "old", "grid": {"vehicle_speed_kmh": [300]}}"#;
+    std::fs::write(dir.0.join("study.json"), json).unwrap();
+    let e = plot_dir(&dir.0).unwrap_err().to_string();
+    assert!(e.contains("study.json"), "{e}");
 }

@@ -27,7 +27,7 @@ pub mod system;
 pub mod track;
 pub mod vehicle;
 pub use aero::SteadyOverturning;
-pub use criteria::{CriteriaSet, StopWhen};
+pub use criteria::{CriteriaSet, Criterion, CriterionKind, StopWhen};
 pub use simulate::{
     preflight, simulate, simulate_from, simulate_from_until, simulate_until, Prelude,
 };

@@ -168,6 +168,13 @@ pub struct Summary {
     pub aero: AeroNote,
 }
 
+impl Summary {
+    /// The result of criterion `c` (`None` if the run did not report it).
+    pub fn criterion(&self, c: crate::criteria::Criterion) -> Option<&CriterionResult> {
+        self.criteria.get(c.key())
+    }
+}
+
 /// Which model a run used (names only; `xwind model show` prints the data).
 #[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
 pub struct ModelNote {
