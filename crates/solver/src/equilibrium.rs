@@ -7,7 +7,7 @@
 //! under the resulting wheel loads is solved directly ([`BallastedTrack::static_solution`]) and the
 //! two solves alternate until the rail motion under the wheels changes by less than 1e-10 m.
 //!
-//! [`BallastedTrack::static_solution`]: crate::track::ring::BallastedTrack::static_solution
+//! [`BallastedTrack::static_solution`]: crate::track::ballasted::BallastedTrack::static_solution
 
 use nalgebra::{DMatrix, DVector};
 

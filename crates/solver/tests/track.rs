@@ -7,7 +7,7 @@
 use nalgebra::DMatrix;
 use xwind_solver::integrator::{Dynamics, Zhai};
 use xwind_solver::model::track::TrackParams;
-use xwind_solver::track::ring::BallastedTrack;
+use xwind_solver::track::ballasted::BallastedTrack;
 use xwind_solver::track::{PerWheel, RailLoad, RailMotion};
 use xwind_solver::Model;
 

@@ -6,8 +6,11 @@
 //!
 //! Wheel order everywhere: wheelset 0..4 (front to rear), side 0 = left, 1 = right.
 
-pub mod ring;
+pub mod ballasted;
 pub mod timoshenko;
+
+/// The former path of [`ballasted`], kept so that `track::ring::BallastedTrack` still resolves.
+pub use ballasted as ring;
 
 /// Motion of one rail's cross-section at a wheel's longitudinal position, in the track frame
 /// (y right, z down, roll about x by the right-hand rule), at the rail's torsion (shear) centre.
