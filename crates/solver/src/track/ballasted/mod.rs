@@ -77,6 +77,12 @@
 //! - Small displacements and rotations; linear springs and dampers.
 //! - The rail motion under a wheel is given with the material (Lagrangian) velocity of the rail
 //!   section, Σ q̇_k·φ_k(x_w), without the convective term V·∂u/∂x, and without the rail slope.
+//!
+//! # Files
+//! `layout` (mode positions, slot couplings, mode shapes at the wheels), `supports` (seat, sleeper
+//! and ballast constants), `forces` (the hot path), `static_solve`, `conditioning` (blocks and the
+//! explicit-integration mass raise), `residual` (residual compliance), and for tests `oracle`
+//! (physical-domain evaluation) and `tests`.
 
 mod conditioning;
 mod forces;

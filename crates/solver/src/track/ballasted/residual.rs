@@ -8,8 +8,8 @@ impl BallastedTrack {
     /// Static flexibility of one rail at a wheel point that the modal model leaves out (harmonics
     /// beyond K, and the shear branch of the retained ones): [lateral m/N, vertical m/N, roll
     /// rad/(N·m)], at the torsion centre. The same at every point of the ring. A contact model may
-    /// put it in series with the Hertz spring; the track itself does not use it. Computed on each call
-    /// (two series of 2·10⁴ terms each), not when the track is built.
+    /// put it in series with the Hertz spring; the track itself does not use it. Computed on each
+    /// call (two series of 2·10⁴ terms each), not when the track is built.
     pub fn residual_compliance(&self) -> [f64; 3] {
         [
             residual_bending(&self.lateral, self.length, self.k_max),
