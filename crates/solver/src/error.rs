@@ -60,13 +60,6 @@ impl Checker {
         self.errors.push(InputError::new(key, message));
     }
 
-    /// `value` must be finite and strictly positive.
-    pub fn positive(&mut self, name: &str, value: f64) {
-        if !value.is_finite() || value <= 0.0 {
-            self.fail(name, format!("must be a finite number > 0, got {value}"));
-        }
-    }
-
     /// `value` must be finite and >= 0.
     pub fn non_negative(&mut self, name: &str, value: f64) {
         if !value.is_finite() || value < 0.0 {

@@ -30,14 +30,6 @@ impl BumpStop {
         f.copysign(d)
     }
 
-    /// Largest slope of the table, N/m (for the stability limit).
-    pub fn max_stiffness(&self) -> f64 {
-        self.table
-            .windows(2)
-            .map(|w| (w[1][1] - w[0][1]) / (w[1][0] - w[0][0]))
-            .fold(0.0, f64::max)
-    }
-
     /// The free gap (largest displacement with zero force), m.
     pub fn free_gap(&self) -> f64 {
         self.table
