@@ -22,6 +22,7 @@ pub mod criteria;
 pub mod derailment;
 pub mod equilibrium;
 pub mod profiles;
+mod roots;
 pub mod simulate;
 pub mod system;
 pub mod track;

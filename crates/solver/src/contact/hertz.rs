@@ -17,6 +17,8 @@
 use std::f64::consts::PI;
 use std::sync::OnceLock;
 
+use crate::roots;
+
 /// Largest curvature ratio B/A handled (a/b ≈ 1/460); beyond, the smaller curvature sum is
 /// raised to (larger sum)/`MAX_CURVATURE_RATIO`.
 pub const MAX_CURVATURE_RATIO: f64 = 1e4;
@@ -128,19 +130,7 @@ pub fn hertz_coefficients_exact(ratio: f64) -> HertzCoefficients {
         };
     }
     // Bisection on q = ln(1 − p) ∈ (q_lo, 0): ratio increases as q decreases.
-    let (mut lo, mut hi) = (-60.0f64, 0.0f64);
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        let p = -mid.exp_m1();
-        if ratio_of(p) > ratio {
-            lo = mid;
-        } else {
-            hi = mid;
-        }
-        if hi - lo < 1e-15 {
-            break;
-        }
-    }
+    let (lo, hi) = roots::bisect(-60.0, 0.0, 200, 1e-15, |q| ratio_of(-q.exp_m1()) > ratio);
     let p = -(0.5 * (lo + hi)).exp_m1();
     let (k, e) = elliptic_ke(p);
     // K − E for small p by its series (avoids cancellation): πp/4·(1 + 3p/8 + 45p²/256…)

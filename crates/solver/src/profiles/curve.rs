@@ -6,6 +6,7 @@
 //! curve by solving y(s) = y_k at every grid node.
 
 use super::table::{grid, ProfilePoint, ProfileTable};
+use crate::roots::newton_bracketed;
 
 /// A point of a parametric curve and its first two derivatives with respect to the parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -131,45 +132,6 @@ impl Samples {
     }
 }
 
-/// Root of `f` on `[a, b]` where f(a), f(b) have opposite signs (or one is zero): Newton steps
-/// with a bisection safeguard. `f` returns (value, derivative).
-pub(crate) fn solve_bracketed(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
-    let (fa, _) = f(a);
-    let (fb, _) = f(b);
-    if fa == 0.0 {
-        return a;
-    }
-    if fb == 0.0 {
-        return b;
-    }
-    let rising = fb > fa;
-    let mut x = 0.5 * (a + b);
-    for _ in 0..200 {
-        let (fx, dfx) = f(x);
-        if fx == 0.0 {
-            return x;
-        }
-        if (fx > 0.0) == rising {
-            b = x;
-        } else {
-            a = x;
-        }
-        let newton = x - fx / dfx;
-        if dfx != 0.0 && (fx / dfx).abs() <= 1e-15 * (1.0 + x.abs()) {
-            return newton.clamp(a.min(b), a.max(b));
-        }
-        x = if dfx != 0.0 && newton > a && newton < b {
-            newton
-        } else {
-            0.5 * (a + b)
-        };
-        if (b - a).abs() <= 1e-16 * (1.0 + x.abs()) {
-            break;
-        }
-    }
-    x
-}
-
 /// Resample the part `[lo, hi]` of the samples (y strictly increasing there) at the multiples of
 /// `dy` inside it.
 pub(crate) fn resample(
@@ -187,7 +149,7 @@ pub(crate) fn resample(
         while j + 1 < hi && samples.p[j + 1].y < y {
             j += 1;
         }
-        let s = solve_bracketed(samples.s[j], samples.s[(j + 1).min(hi)], |s| {
+        let s = newton_bracketed(samples.s[j], samples.s[(j + 1).min(hi)], |s| {
             let p = curve.at(s);
             (p.y - y, p.dy)
         });
@@ -224,16 +186,6 @@ mod tests {
                 ddz: phi.cos() / r,
             }
         }
-    }
-
-    #[test]
-    fn bracketed_solver_converges() {
-        let f = |x: f64| (x * x * x - 2.0, 3.0 * x * x);
-        let r = solve_bracketed(0.0, 3.0, f);
-        assert!((r - 2.0f64.cbrt()).abs() < 1e-15);
-        // Falling function, derivative of the wrong sign at the start.
-        let r = solve_bracketed(-1.0, 2.0, |x: f64| (0.5 - x.sin(), -x.cos()));
-        assert!((r - 0.5f64.asin()).abs() < 1e-15);
     }
 
     #[test]

@@ -32,7 +32,8 @@ pub use table::{ProfilePoint, ProfileTable};
 
 use crate::error::InputError;
 use crate::model::ProfileSpec;
-use curve::{resample, solve_bracketed, Placed, PlaneCurve, Samples};
+use crate::roots::newton_bracketed;
+use curve::{resample, Placed, PlaneCurve, Samples};
 use rail_head::{HeadArcs, RailHead};
 use s1002::S1002;
 use smoothing::SmoothedCurve;
@@ -288,7 +289,7 @@ fn wheel_from_points(name: &str, pts: &[[f64; 2]]) -> Result<ProfileTable, Input
     }
     // z at the nominal rolling circle, to be removed (r = r0 + z exactly at y = 0).
     let j = (lo..hi).find(|&j| smp.p[j + 1].y >= 0.0).unwrap_or(lo);
-    let s0 = solve_bracketed(smp.s[j], smp.s[j + 1], |s| {
+    let s0 = newton_bracketed(smp.s[j], smp.s[j + 1], |s| {
         let p = smooth.at(s);
         (p.y, p.dy)
     });
@@ -312,7 +313,7 @@ fn s1002_table() -> ProfileTable {
     while y_lo < hi && p.eval_mm(y_lo).1.abs() > WHEEL_MAX_SLOPE {
         y_lo += 1e-4;
     }
-    let y_lo = solve_bracketed(y_lo - 1e-4, y_lo, |s| {
+    let y_lo = newton_bracketed(y_lo - 1e-4, y_lo, |s| {
         let (_, d, dd) = p.eval_mm(s);
         (d.abs() - WHEEL_MAX_SLOPE, d.signum() * dd)
     });
@@ -428,7 +429,7 @@ fn place_rail(
             "no crown: after canting, the highest point is at an end of the profile (give the whole head, gauge side at −y)",
         ));
     }
-    let s_top = solve_bracketed(smp.s[top - 1], smp.s[top + 1], |s| {
+    let s_top = newton_bracketed(smp.s[top - 1], smp.s[top + 1], |s| {
         let p = canted.at(s);
         (p.dz, p.ddz)
     });
@@ -443,7 +444,7 @@ fn place_rail(
                 format!("the gauge side of the profile does not reach {:.1} mm below the crown (gauge measuring depth)", gauge_depth_m * 1e3),
             )
         })?;
-    let s_g = solve_bracketed(smp.s[j], smp.s[j + 1], |s| {
+    let s_g = newton_bracketed(smp.s[j], smp.s[j + 1], |s| {
         let p = canted.at(s);
         (p.z - crown.z - gauge_depth_m, p.dz)
     });
@@ -468,7 +469,7 @@ fn place_rail(
     let k = (0..hs.p.len() - 1)
         .find(|&k| hs.p[k].y <= 0.0 && hs.p[k + 1].y >= 0.0)
         .ok_or_else(|| InputError::new(key, "the profile must contain the head axis y = 0"))?;
-    let s_a = solve_bracketed(hs.s[k], hs.s[k + 1], |s| {
+    let s_a = newton_bracketed(hs.s[k], hs.s[k + 1], |s| {
         let p = head.at(s);
         (p.y, p.dy)
     });

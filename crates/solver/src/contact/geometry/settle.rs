@@ -3,6 +3,7 @@
 
 use super::trace::Trace;
 use super::{ContactGeometry, GapPoint, PoseCtx, COMPETE_GAP, SETTLE_GAP};
+use crate::roots::Illinois;
 
 impl ContactGeometry {
     /// The zone minimum near sample `x0` (scan step `step`): the root of g' bracketed by the
@@ -67,32 +68,18 @@ impl ContactGeometry {
                 prev = (x, p);
             }
         }
-        if let Some((mut a, mut da, mut b, mut db)) = bracket {
-            let mut side = 0i8;
+        if let Some((a, da, b, db)) = bracket {
+            let mut br = Illinois::new(a, da, b, db);
             for _ in 0..40 {
-                let x = (b - db * (b - a) / (db - da)).clamp(a, b);
+                let x = br.secant().clamp(br.lo(), br.hi());
                 let (g, d, t, yl) = ev(x);
                 if g < best.1 {
                     best = (x, g, t, yl);
                 }
-                if (b - a) < 1e-9 || d.abs() < 1e-13 {
+                if br.width() < 1e-9 || d.abs() < 1e-13 {
                     break;
                 }
-                if d > 0.0 {
-                    b = x;
-                    db = d;
-                    if side == 1 {
-                        da *= 0.5;
-                    }
-                    side = 1;
-                } else {
-                    a = x;
-                    da = d;
-                    if side == -1 {
-                        db *= 0.5;
-                    }
-                    side = -1;
-                }
+                br.update(x, d);
             }
         }
         let (x, g, t, yl) = best;

@@ -6,6 +6,7 @@ use nalgebra::DMatrix;
 
 use super::static_solve::Block;
 use super::{BallastedTrack, DIR_ROLL, RAIL_BLOCKS, SLOT_DOF};
+use crate::roots::Illinois;
 
 /// Cap of every block's Zhai-effective frequency λ + √(λ² + ω²), as a multiple of ω_lim (the
 /// free-rail frequency at the sleeper Nyquist wavenumber); see the module docs.
@@ -115,30 +116,16 @@ impl BallastedTrack {
             } else {
                 (b, gb) = (u16, g16);
             }
-            let mut side = 0;
-            while b - a > 1e-2 {
-                let mut u = b - gb * (b - a) / (gb - ga);
-                if !(u > a && u < b) {
-                    u = 0.5 * (a + b);
+            let mut br = Illinois::new(a, ga, b, gb);
+            while br.width() > 1e-2 {
+                let mut u = br.secant();
+                if !(u > br.lo() && u < br.hi()) {
+                    u = 0.5 * (br.lo() + br.hi());
                 }
                 let gu = eff(self, u.exp()) - cap;
-                if gu > 0.0 {
-                    a = u;
-                    ga = gu;
-                    if side == -1 {
-                        gb *= 0.5;
-                    }
-                    side = -1;
-                } else {
-                    b = u;
-                    gb = gu;
-                    if side == 1 {
-                        ga *= 0.5;
-                    }
-                    side = 1;
-                }
+                br.update(u, gu);
             }
-            Some(b.exp())
+            Some(br.hi().exp())
         };
         for (&d, &b) in set.iter().zip(&base) {
             self.inv_mass[d] = b;
