@@ -22,6 +22,7 @@ pub mod contact;
 pub mod criteria;
 pub mod equilibrium;
 pub mod profiles;
+mod roots;
 pub mod simulate;
 pub mod system;
 pub mod track;

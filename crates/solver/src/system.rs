@@ -16,7 +16,7 @@ use crate::integrator::Dynamics;
 use crate::model::{Model, TrackKind};
 use crate::profiles;
 use crate::scenario::Scenario;
-use crate::track::ring::BallastedTrack;
+use crate::track::ballasted::BallastedTrack;
 use crate::track::{PerWheel, RailLoad, RailMotion, RigidTrack, Track};
 use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_DOF};
 

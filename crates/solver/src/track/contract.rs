@@ -3,7 +3,7 @@
 //! the rails' motion under the wheels as output. The glue (`system.rs`) sees a track only through
 //! this trait.
 
-use super::ring::BallastedTrack;
+use super::ballasted::BallastedTrack;
 use super::{PerWheel, RailLoad, RailMotion};
 
 /// A track under the vehicle.

@@ -6,10 +6,11 @@
 //!
 //! Wheel order everywhere: wheelset 0..4 (front to rear), side 0 = left, 1 = right.
 
+pub mod ballasted;
 mod contract;
-pub mod ring;
 pub mod timoshenko;
 
+pub use ballasted::BallastedTrack;
 pub use contract::{RigidTrack, Track};
 
 /// Motion of one rail's cross-section at a wheel's longitudinal position, in the track frame
