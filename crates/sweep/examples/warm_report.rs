@@ -2,7 +2,7 @@
 //! ≥ 1, the predicted U_cr and probe step per criterion beside the result, and the runs.
 //! `cargo run --release --example warm_report -- results/fig13 [point|-] [u]` (`u`: interpolate the
 //! critical speeds themselves instead of the default model's overturning moment).
-use xwind_sweep::warm::Schedule;
+use xwind_sweep::Schedule;
 use xwind_sweep::{Boundaries, SearchConfig};
 
 fn main() {
@@ -14,7 +14,7 @@ fn main() {
         .map(|a| a.parse().expect("point index"));
     let plain = args.next().is_some_and(|a| a == "u");
     let overturning = xwind_solver::SteadyOverturning::new(&xwind_solver::Model::default_model());
-    let index: Option<&dyn xwind_sweep::warm::LoadIndex> = (!plain).then_some(&overturning);
+    let index: Option<&dyn xwind_sweep::LoadIndex> = (!plain).then_some(&overturning);
     let b = Boundaries::read(&dir.join("boundaries.json")).expect("boundaries.json");
     let g = &b.grid;
     let schedule = Schedule::new(&g.vehicle_speed_kmh, &g.attack_angle_deg);

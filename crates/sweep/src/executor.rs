@@ -4,9 +4,9 @@
 //! instead of simulated, cancellation, progress through the [`Observer`], then the results file
 //! (`boundaries.json` or `study.json`) and `manifest.json`. Results do not depend on the thread
 //! count or on interruptions: each point's search depends only on its own observations and, with
-//! the warm start ([`crate::warm`]), on the finished points it is predicted from (it starts only
-//! once they have finished); each study run depends only on its scenario; results are assembled
-//! in grid order.
+//! the warm start ([`crate::search::schedule`]), on the finished points it is predicted from (it
+//! starts only once they have finished); each study run depends only on its scenario; results are
+//! assembled in grid order.
 
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -22,12 +22,12 @@ use crate::grid::GridPoint;
 use crate::journal::{Journal, JournalHeader, JournalRecord, Replay, JOURNAL_FORMAT};
 use crate::manifest::{Manifest, RunInfo, MANIFEST_FILE};
 use crate::progress::{Observer, Progress};
-use crate::record::RunRecord;
+use crate::search::record::RunRecord;
+use crate::search::schedule::Schedule;
 use crate::search::{Hint, PointSearch, SearchConfig, Step};
 use crate::simulator::Simulator;
 use crate::spec::{SweepMode, SweepSpec, WindRange};
 use crate::study::{Study, STUDY_FILE};
-use crate::warm::Schedule;
 use crate::PROGRAM_VERSION;
 
 /// How to run a sweep.

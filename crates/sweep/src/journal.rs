@@ -21,7 +21,7 @@ use xwind_solver::RunStatus;
 
 use crate::error::SweepError;
 use crate::grid::GridPoint;
-use crate::record::{CriterionObs, RunRecord};
+use crate::search::record::{CriterionObs, RunRecord};
 
 /// Journal file name inside the results folder.
 pub const JOURNAL_FILE: &str = "journal.jsonl";

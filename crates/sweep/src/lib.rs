@@ -14,7 +14,7 @@
 //!   for tests.
 //! - [`PointSearch`]: the critical-speed search at one point, a plain serializable state machine
 //!   (see [`search`] for the algorithm).
-//! - [`warm::Schedule`]: the order of the grid points (hierarchical levels) and the predicted
+//! - [`Schedule`]: the order of the grid points (hierarchical levels) and the predicted
 //!   critical speeds that warm-start each point's search from the points around it.
 //! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
 //!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
@@ -38,13 +38,11 @@ pub mod journal;
 pub mod manifest;
 pub mod overrides;
 pub mod progress;
-pub mod record;
 pub mod search;
 pub mod simulator;
 pub mod spec;
 pub mod study;
 pub mod synthetic;
-pub mod warm;
 
 pub use boundaries::{Areas, Boundaries, PointBoundaries, Surfaces, SweepTotals};
 pub use compare::{Comparison, ComparisonRow};
@@ -54,7 +52,8 @@ pub use grid::GridPoint;
 pub use journal::{Journal, JournalHeader, JournalRecord};
 pub use manifest::Manifest;
 pub use progress::{NoObserver, Observer, Progress};
-pub use record::{CriterionObs, RunRecord};
+pub use search::record::{CriterionObs, RunRecord};
+pub use search::schedule::{LoadIndex, Schedule};
 pub use search::{
     CriticalSpeed, Hint, Observation, PointSearch, Proposal, SearchConfig, SearchFlag,
     SearchStatus, SecantVariable, Step, StepMethod, MARGIN_NOISE, WIND_RESOLUTION_MS,

@@ -53,7 +53,8 @@ pub struct SearchInfo {
     pub wind_resolution_ms: f64,
     /// Zero wind (when U_min = 0) is taken as not exceeded without a run.
     pub zero_wind_assumed_safe: bool,
-    /// Grid points searched in levels, warm-started from their neighbours (`xwind_sweep::warm`).
+    /// Grid points searched in levels, warm-started from their neighbours
+    /// (`xwind_sweep::search::schedule`).
     #[serde(default)]
     pub warm_start: bool,
 }

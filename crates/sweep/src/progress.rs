@@ -3,7 +3,7 @@
 
 use crate::boundaries::PointBoundaries;
 use crate::grid::GridPoint;
-use crate::record::RunRecord;
+use crate::search::record::RunRecord;
 
 /// Counters at the time of a callback.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

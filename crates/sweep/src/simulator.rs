@@ -11,9 +11,9 @@ use xwind_solver::{
 };
 
 use crate::grid::GridPoint;
-use crate::record::RunRecord;
+use crate::search::record::RunRecord;
+use crate::search::schedule::LoadIndex;
 use crate::spec::SimulationSection;
-use crate::warm::LoadIndex;
 
 /// Runs one simulation. Implementations must be deterministic (same point and wind → same
 /// record) for resume and thread-count independence to hold.
@@ -25,8 +25,9 @@ pub trait Simulator: Sync {
     fn run(&self, point: &GridPoint, wind_ms: f64, stop: StopWhen)
         -> Result<RunRecord, InputError>;
 
-    /// A steady wind-load index of the model for warm-start predictions ([`crate::warm`]);
-    /// None: predictions interpolate the critical wind speeds themselves.
+    /// A steady wind-load index of the model for warm-start predictions
+    /// ([`crate::search::schedule`]); None: predictions interpolate the critical wind speeds
+    /// themselves.
     fn load_index(&self) -> Option<&dyn LoadIndex> {
         None
     }

@@ -144,7 +144,7 @@ pub struct WindRange {
     pub tolerance: f64,
     /// Warm start (default true): search the grid points in hierarchical levels and start each
     /// point's search from critical speeds interpolated from the points around it (see
-    /// `xwind_sweep::warm`); false searches every point from scratch, all in parallel.
+    /// `xwind_sweep::search::schedule`); false searches every point from scratch, all in parallel.
     #[serde(default = "default_warm_start")]
     pub warm_start: bool,
 }

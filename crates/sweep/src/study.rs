@@ -21,7 +21,7 @@ use xwind_solver::RunStatus;
 
 use crate::boundaries::aero_estimate;
 use crate::error::SweepError;
-use crate::record::{CriterionObs, RunRecord};
+use crate::search::record::{CriterionObs, RunRecord};
 use crate::spec::SweepSpec;
 
 /// Schema identifier of `study.json`.

@@ -20,7 +20,7 @@ use xwind_solver::outcome::{DerailmentMode, Limit};
 use xwind_solver::{InputError, RunStatus, StopWhen, CRITERIA};
 
 use crate::grid::GridPoint;
-use crate::record::{CriterionObs, RunRecord};
+use crate::search::record::{CriterionObs, RunRecord};
 use crate::simulator::Simulator;
 
 /// Scale factors of the synthetic criteria (1.0 = the reference shapes).
@@ -255,7 +255,7 @@ pub struct SyntheticSimulator {
     pub load_index: bool,
 }
 
-impl crate::warm::LoadIndex for SyntheticPhysics {
+impl crate::search::schedule::LoadIndex for SyntheticPhysics {
     fn load(&self, speed_kmh: f64, angle_deg: f64, wind_ms: f64) -> f64 {
         self.loads(speed_kmh, angle_deg, wind_ms).0
     }
@@ -299,8 +299,8 @@ impl Simulator for SyntheticSimulator {
         Ok(record)
     }
 
-    fn load_index(&self) -> Option<&dyn crate::warm::LoadIndex> {
+    fn load_index(&self) -> Option<&dyn crate::search::schedule::LoadIndex> {
         self.load_index
-            .then_some(&self.physics as &dyn crate::warm::LoadIndex)
+            .then_some(&self.physics as &dyn crate::search::schedule::LoadIndex)
     }
 }

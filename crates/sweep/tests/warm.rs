@@ -1,8 +1,8 @@
-//! Warm start across the grid (`xwind_sweep::warm`) on the synthetic simulator, a fig13-sized
-//! grid (9 speeds × 7 angles), with the synthetic roll load as load index (as the solver adapter
-//! offers the overturning moment) unless said otherwise: the same statuses as a cold search,
-//! every converged U_cr within the tolerance above the true crossing, fewer simulations, and
-//! thread-count independence.
+//! Warm start across the grid (`xwind_sweep::search::schedule`) on the synthetic simulator, a
+//! fig13-sized grid (9 speeds × 7 angles), with the synthetic roll load as load index (as the
+//! solver adapter offers the overturning moment) unless said otherwise: the same statuses as a
+//! cold search, every converged U_cr within the tolerance above the true crossing, fewer
+//! simulations, and thread-count independence.
 
 mod common;
 
@@ -82,7 +82,7 @@ fn warm_start_finds_the_same_boundaries_with_fewer_simulations() {
     let (warm, _, warm_runs) = run(true, 2);
     assert_same_boundaries(&cold, &warm);
     let (cb, wb) = (cold.boundaries().unwrap(), warm.boundaries().unwrap());
-    let schedule = xwind_sweep::warm::Schedule::new(
+    let schedule = xwind_sweep::Schedule::new(
         &spec(true).grid.vehicle_speed_kmh,
         &spec(true).grid.attack_angle_deg,
     );
@@ -121,7 +121,7 @@ fn a_load_index_makes_predictions_across_angles_nearly_exact() {
     let (loaded, _, load_runs) = run_with(true, true, 2);
     assert_same_boundaries(&cold, &warm);
     assert_same_boundaries(&cold, &loaded);
-    let schedule = xwind_sweep::warm::Schedule::new(
+    let schedule = xwind_sweep::Schedule::new(
         &spec(true).grid.vehicle_speed_kmh,
         &spec(true).grid.attack_angle_deg,
     );
