@@ -17,8 +17,6 @@ use crate::spec::{GridSection, SweepSpec, WindRange};
 
 /// Schema identifier of `boundaries.json`.
 pub const BOUNDARIES_SCHEMA: &str = "xwind.boundaries/1";
-/// File name of the boundaries.
-pub const BOUNDARIES_FILE: &str = "boundaries.json";
 /// The criterion that defines the warning boundary B_W (paper §5).
 pub const WARNING_CRITERION: &str = "unloading";
 /// The criterion that defines the derailment boundary B_D.
@@ -427,18 +425,6 @@ pub fn aero_estimate(spec: &SweepSpec) -> bool {
         .ok()
         .and_then(|v| v.pointer("/aero/estimate").and_then(|e| e.as_bool()))
         .unwrap_or(false)
-}
-
-/// Write `text` to `path` atomically (temporary file, sync, rename).
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
-    use std::io::Write;
-    let tmp = path.with_extension("json.tmp");
-    let mut f = std::fs::File::create(&tmp).map_err(|e| SweepError::io(&tmp, e))?;
-    f.write_all(text.as_bytes())
-        .and_then(|_| f.sync_data())
-        .map_err(|e| SweepError::io(&tmp, e))?;
-    drop(f);
-    std::fs::rename(&tmp, path).map_err(|e| SweepError::io(path, e))
 }
 
 #[cfg(test)]

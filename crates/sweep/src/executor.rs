@@ -16,18 +16,19 @@ use std::time::Instant;
 use rayon::prelude::*;
 use xwind_solver::StopWhen;
 
-use crate::boundaries::{write_atomic, Boundaries, PointBoundaries, BOUNDARIES_FILE};
+use crate::boundaries::{Boundaries, PointBoundaries};
 use crate::error::SweepError;
 use crate::grid::GridPoint;
 use crate::journal::{Journal, JournalHeader, JournalRecord, Replay, JOURNAL_FORMAT};
-use crate::manifest::{Manifest, RunInfo, MANIFEST_FILE};
+use crate::layout::{write_atomic, BOUNDARIES_FILE, MANIFEST_FILE, STUDY_FILE};
+use crate::manifest::{Manifest, RunInfo};
 use crate::progress::{Observer, Progress};
 use crate::search::record::RunRecord;
 use crate::search::schedule::Schedule;
 use crate::search::{Hint, PointSearch, SearchConfig, Step};
 use crate::simulator::Simulator;
 use crate::spec::{SweepMode, SweepSpec, WindRange};
-use crate::study::{Study, STUDY_FILE};
+use crate::study::Study;
 use crate::PROGRAM_VERSION;
 
 /// How to run a sweep.

@@ -21,10 +21,8 @@ use xwind_solver::RunStatus;
 
 use crate::error::SweepError;
 use crate::grid::GridPoint;
+use crate::layout::{move_aside, JOURNAL_FILE, RESULT_FILES};
 use crate::search::record::{CriterionObs, RunRecord};
-
-/// Journal file name inside the results folder.
-pub const JOURNAL_FILE: &str = "journal.jsonl";
 
 /// Format version of the journal lines.
 pub const JOURNAL_FORMAT: u32 = 1;
@@ -137,36 +135,6 @@ pub struct OpenedJournal {
 
 fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
     move |e| SweepError::io(path, e)
-}
-
-/// Files of a results folder that belong to one configuration and are moved aside together.
-pub const RESULT_FILES: [&str; 4] = [
-    JOURNAL_FILE,
-    crate::boundaries::BOUNDARIES_FILE,
-    crate::study::STUDY_FILE,
-    crate::manifest::MANIFEST_FILE,
-];
-
-/// Move the existing `files` of `dir` aside as `<file>.<n>.old`, with the smallest `n ≥ 1` free
-/// for all of them; returns the new path of each file moved.
-pub fn move_aside(dir: &Path, files: &[&str]) -> Result<Vec<PathBuf>, SweepError> {
-    let mut n = 1;
-    while files
-        .iter()
-        .any(|f| dir.join(format!("{f}.{n}.old")).exists())
-    {
-        n += 1;
-    }
-    let mut moved = Vec::new();
-    for f in files {
-        let from = dir.join(f);
-        if from.exists() {
-            let to = dir.join(format!("{f}.{n}.old"));
-            fs::rename(&from, &to).map_err(io_err(&from))?;
-            moved.push(to);
-        }
-    }
-    Ok(moved)
 }
 
 impl Journal {

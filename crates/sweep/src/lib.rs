@@ -35,6 +35,7 @@ pub mod executor;
 pub mod grid;
 pub mod hash;
 pub mod journal;
+pub mod layout;
 pub mod manifest;
 pub mod overrides;
 pub mod progress;
@@ -50,6 +51,7 @@ pub use error::{SpecError, SweepError};
 pub use executor::{journal_header, run_sweep, RunOptions, SweepOutput, SweepReport};
 pub use grid::GridPoint;
 pub use journal::{Journal, JournalHeader, JournalRecord};
+pub use layout::{BOUNDARIES_FILE, JOURNAL_FILE, MANIFEST_FILE, STUDY_FILE};
 pub use manifest::Manifest;
 pub use progress::{NoObserver, Observer, Progress};
 pub use search::record::{CriterionObs, RunRecord};
@@ -65,7 +67,7 @@ pub use spec::{
 };
 pub use study::{
     Cube, Study, StudyAxes, StudyCriterion, StudyOutcomes, StudyRunStatus, StudyTotals,
-    RANGE_CRITERIA, STUDY_FILE, STUDY_SCHEMA,
+    RANGE_CRITERIA, STUDY_SCHEMA,
 };
 
 /// Version of this program (the workspace version).

@@ -6,14 +6,13 @@
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
 
+use crate::layout::{BOUNDARIES_FILE, JOURNAL_FILE, MANIFEST_FILE, STUDY_FILE};
 use crate::search::{SecantVariable, WIND_RESOLUTION_MS};
 use crate::spec::SweepSpec;
 use crate::{PROGRAM_VERSION, SEARCH_VERSION};
 
 /// Schema identifier of `manifest.json`.
 pub const MANIFEST_SCHEMA: &str = "xwind.manifest/1";
-/// File name of the manifest.
-pub const MANIFEST_FILE: &str = "manifest.json";
 
 /// The program that wrote the results.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -168,11 +167,11 @@ impl Manifest {
             }),
             run,
             outputs: vec![
-                crate::journal::JOURNAL_FILE.to_string(),
+                JOURNAL_FILE.to_string(),
                 if spec.is_study() {
-                    crate::study::STUDY_FILE.to_string()
+                    STUDY_FILE.to_string()
                 } else {
-                    crate::boundaries::BOUNDARIES_FILE.to_string()
+                    BOUNDARIES_FILE.to_string()
                 },
                 MANIFEST_FILE.to_string(),
             ],

@@ -26,8 +26,6 @@ use crate::spec::SweepSpec;
 
 /// Schema identifier of `study.json`.
 pub const STUDY_SCHEMA: &str = "xwind.study/1";
-/// File name of a study's results.
-pub const STUDY_FILE: &str = "study.json";
 /// Criteria reported by their smallest and largest value (`min`, `max`) instead of one `values`
 /// array (SPEC §7: a contact-position band has two sides).
 pub const RANGE_CRITERIA: [&str; 1] = ["contact_position"];

@@ -1,0 +1,61 @@
+//! The results folder of a sweep (`results/<name>/`): the names of its files, and the two ways
+//! they are replaced.
+//!
+//! - [`JOURNAL_FILE`]: every finished simulation, appended (see [`crate::journal`]);
+//! - [`BOUNDARIES_FILE`] (a search) or [`STUDY_FILE`] (a parameter study): the results;
+//! - [`MANIFEST_FILE`]: how the results were made.
+//!
+//! The results and the manifest are written whole with [`write_atomic`] (a reader never sees
+//! half a file). Starting over moves the files of the previous configuration aside together
+//! ([`move_aside`] of [`RESULT_FILES`]).
+
+use std::fs;
+use std::path::{Path, PathBuf};
+
+use crate::error::SweepError;
+
+/// Journal file name inside the results folder.
+pub const JOURNAL_FILE: &str = "journal.jsonl";
+/// File name of the boundaries.
+pub const BOUNDARIES_FILE: &str = "boundaries.json";
+/// File name of a study's results.
+pub const STUDY_FILE: &str = "study.json";
+/// File name of the manifest.
+pub const MANIFEST_FILE: &str = "manifest.json";
+
+/// Files of a results folder that belong to one configuration and are moved aside together.
+pub const RESULT_FILES: [&str; 4] = [JOURNAL_FILE, BOUNDARIES_FILE, STUDY_FILE, MANIFEST_FILE];
+
+/// Move the existing `files` of `dir` aside as `<file>.<n>.old`, with the smallest `n ≥ 1` free
+/// for all of them; returns the new path of each file moved.
+pub fn move_aside(dir: &Path, files: &[&str]) -> Result<Vec<PathBuf>, SweepError> {
+    let mut n = 1;
+    while files
+        .iter()
+        .any(|f| dir.join(format!("{f}.{n}.old")).exists())
+    {
+        n += 1;
+    }
+    let mut moved = Vec::new();
+    for f in files {
+        let from = dir.join(f);
+        if from.exists() {
+            let to = dir.join(format!("{f}.{n}.old"));
+            fs::rename(&from, &to).map_err(|e| SweepError::io(&from, e))?;
+            moved.push(to);
+        }
+    }
+    Ok(moved)
+}
+
+/// Write `text` to `path` atomically (temporary file, sync, rename).
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
+    use std::io::Write;
+    let tmp = path.with_extension("json.tmp");
+    let mut f = std::fs::File::create(&tmp).map_err(|e| SweepError::io(&tmp, e))?;
+    f.write_all(text.as_bytes())
+        .and_then(|_| f.sync_data())
+        .map_err(|e| SweepError::io(&tmp, e))?;
+    drop(f);
+    std::fs::rename(&tmp, path).map_err(|e| SweepError::io(path, e))
+}
