@@ -26,7 +26,7 @@ fn main() {
         secant_variable: b.secant_variable,
         warm_start: true,
     };
-    let solved: Vec<Option<_>> = b.points.iter().cloned().map(Some).collect();
+    let solved: Vec<Option<_>> = b.points.iter().map(|p| Some(&p.criteria)).collect();
     let points = xwind_sweep::grid::grid_points(&g.vehicle_speed_kmh, &g.attack_angle_deg);
     let mut per_level = vec![(0usize, 0usize); schedule.levels().len()];
     let mut errors: Vec<f64> = Vec::new();

@@ -265,9 +265,14 @@ impl Shared<'_> {
                     if let Some(first) = b.ready.pop_first() {
                         b.running += 1;
                         let p = first.1;
+                        let solved: Vec<_> = b
+                            .solved
+                            .iter()
+                            .map(|s| s.as_ref().map(|s| &s.criteria))
+                            .collect();
                         break (
                             p,
-                            schedule.hints(&points[p], config, &b.solved, self.sim.load_index()),
+                            schedule.hints(&points[p], config, &solved, self.sim.load_index()),
                         );
                     }
                     b = wake.wait(b).unwrap_or_else(|e| e.into_inner());

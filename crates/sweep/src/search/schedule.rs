@@ -57,9 +57,10 @@
 //! instead of the doubling: those 0.1 m/s brackets give too noisy a slope, and fig12a took 26.9
 //! instead of 24.6 runs per point.)
 
-use crate::boundaries::PointBoundaries;
+use std::collections::BTreeMap;
+
 use crate::grid::GridPoint;
-use crate::search::{Hint, SearchConfig, SearchStatus};
+use crate::search::{CriticalSpeed, Hint, SearchConfig, SearchStatus};
 
 /// Probe distance of a straight-line prediction as a fraction of the range of the stencil values.
 const STEP_PER_SPREAD: f64 = 0.1;
@@ -122,6 +123,9 @@ pub struct Schedule {
     level_of: Vec<usize>,
     /// Per point: the lines to predict it along, in order of preference (none at step 0).
     lines: Vec<Vec<Line>>,
+    /// Per point: (vehicle speed km/h, attack angle °), where a node's load index is taken
+    /// (empty for a cold schedule, which has no lines).
+    at: Vec<(f64, f64)>,
 }
 
 /// A steady wind-load index at a grid point: a function of the wind speed that the critical
@@ -200,6 +204,7 @@ impl Schedule {
         let n = speeds_kmh.len() * na;
         let mut by_level: Vec<Vec<usize>> = Vec::new();
         let mut lines = vec![Vec::new(); n];
+        let mut at = Vec::with_capacity(n);
         // Nodes of lower axis level than `level` along an axis, nearest to index `i` first.
         let nodes =
             |values: &[f64], levels: &[u32], i: usize, level: u32, at: &dyn Fn(usize) -> usize| {
@@ -215,6 +220,7 @@ impl Schedule {
         for (si, &ls) in sl.iter().enumerate() {
             for (ai, &la) in al.iter().enumerate() {
                 let p = si * na + ai;
+                at.push((speeds_kmh[si], angles_deg[ai]));
                 // Rows by speed level; in a row its two end angles first, then the others
                 // bisecting the angle spans (step = speed level · steps_per_row + angle level).
                 let step = ls as usize * steps_per_row + la as usize;
@@ -244,6 +250,7 @@ impl Schedule {
             levels: by_level,
             level_of,
             lines,
+            at,
         }
     }
 
@@ -253,6 +260,7 @@ impl Schedule {
             levels: vec![(0..points).collect()],
             level_of: vec![0; points],
             lines: vec![Vec::new(); points],
+            at: Vec::new(),
         }
     }
 
@@ -278,8 +286,9 @@ impl Schedule {
         d
     }
 
-    /// The predictions for `point` (configuration order) from the finished points `solved`
-    /// (indexed by point; every point of a lower level must be there). With a load index that
+    /// The predictions for `point` (configuration order) from the results of the finished points
+    /// `solved` (indexed by point, each [`crate::PointSearch::results_map`]; every point of
+    /// [`Self::dependencies`] must be there). With a load index that
     /// increases with the wind at the point, the index at the neighbours' critical speeds is
     /// interpolated and inverted at the point (module docs); otherwise the critical speeds
     /// themselves.
@@ -287,7 +296,7 @@ impl Schedule {
         &self,
         point: &GridPoint,
         config: &SearchConfig,
-        solved: &[Option<PointBoundaries>],
+        solved: &[Option<&BTreeMap<String, CriticalSpeed>>],
         index: Option<&dyn LoadIndex>,
     ) -> Vec<Option<Hint>> {
         let lines = &self.lines[point.index];
@@ -302,7 +311,7 @@ impl Schedule {
         // The middle of a converged bracket: U_cr (its upper end) is up to a tolerance above
         // the crossing, the middle is the unbiased estimate.
         let converged = |p: usize, key: &str| {
-            let cs = solved[p].as_ref()?.criteria.get(key)?;
+            let cs = solved[p]?.get(key)?;
             let (lo, hi) = (cs.lo_ms?, cs.hi_ms?);
             (cs.status == SearchStatus::Converged).then_some(0.5 * (lo + hi))
         };
@@ -341,18 +350,14 @@ impl Schedule {
             let mut nodes = vec![available[below.min(above)], available[below.max(above)]];
             nodes.extend(third.map(|i| available[i]));
             let by_load = inverse.as_ref().and_then(|inv| {
-                // A node has a converged result, so it is in `solved` with its coordinates.
+                // The load index of each node at its own coordinates.
                 let loads: Vec<(usize, f64, f64)> = nodes
                     .iter()
                     .map(|&(p, xp, u)| {
-                        let b = solved[p].as_ref()?;
-                        Some((
-                            p,
-                            xp,
-                            inv.index.load(b.vehicle_speed_kmh, b.attack_angle_deg, u),
-                        ))
+                        let (speed_kmh, angle_deg) = self.at[p];
+                        (p, xp, inv.index.load(speed_kmh, angle_deg, u))
                     })
-                    .collect::<Option<_>>()?;
+                    .collect();
                 from(line.x, &loads, &|l| inv.wind(l))
             });
             let (wind, step) = by_load.or_else(|| from(line.x, &nodes, &Some))?;
