@@ -1,6 +1,12 @@
 //! Runs a sweep. A search runs one [`PointSearch`] per grid point, grid points in parallel; a
-//! parameter study runs every (grid point, wind) once, runs in parallel. Both share everything
-//! else: a local rayon pool of `jobs` threads, every simulation journaled, journaled runs replayed
+//! parameter study runs every (grid point, wind) once, runs in parallel. Both use the thread
+//! count of a local rayon pool of `jobs` threads (0: rayon's default), in two ways:
+//! - a search: that many scoped threads (`std::thread::scope`) take the grid points from a
+//!   board under a mutex, each point as soon as the points its warm start is predicted from
+//!   have finished; the rayon pool itself runs nothing;
+//! - a study: the rayon pool, one (grid point, wind) run per unit of work.
+//!
+//! Both share everything else: every simulation journaled, journaled runs replayed
 //! instead of simulated, cancellation, progress through the [`Observer`], then the results file
 //! (`boundaries.json` or `study.json`) and `manifest.json`. Results do not depend on the thread
 //! count or on interruptions: each point's search depends only on its own observations and, with
@@ -8,7 +14,7 @@
 //! starts only once they have finished); each study run depends only on its scenario; results are
 //! assembled in grid order.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -408,8 +414,7 @@ pub fn run_sweep(
                 Schedule::cold(points.len())
             };
             let solved = shared.search_scheduled(&schedule, &points, &config, range, threads)?;
-            let done: Vec<PointBoundaries> = solved;
-            let b = Boundaries::build(spec, range, done);
+            let b = Boundaries::build(spec, range, solved);
             let text = b.to_json();
             (SweepOutput::Boundaries(b), text, BOUNDARIES_FILE)
         }
@@ -459,9 +464,4 @@ pub fn run_sweep(
         output_path,
         manifest_path,
     })
-}
-
-/// The results folder of a sweep by default: `<results_root>/<name>/`.
-pub fn default_out_dir(results_root: &Path, spec: &SweepSpec) -> PathBuf {
-    results_root.join(&spec.name)
 }

@@ -10,13 +10,14 @@
 //!
 //! - [`SweepFile`] → [`SweepSpec`]: the sweep definition (JSON, validated; errors name the key).
 //! - [`Simulator`]: "simulate this grid point at this wind" → [`RunRecord`]; [`SolverSimulator`]
-//!   wraps `xwind_solver::simulate`, [`synthetic::SyntheticSimulator`] is a closed-form stand-in
+//!   runs the solver (from a prelude shared by a point's runs), [`synthetic::SyntheticSimulator`]
+//!   is a closed-form stand-in
 //!   for tests.
 //! - [`PointSearch`]: the critical-speed search at one point, a plain serializable state machine
 //!   (see [`search`] for the algorithm).
-//! - [`Schedule`]: the order of the grid points (hierarchical levels) and the predicted
+//! - [`Schedule`]: the order of the grid points (hierarchical steps) and the predicted
 //!   critical speeds that warm-start each point's search from the points around it.
-//! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
+//! - [`run_sweep`]: the executor — parallel over points or runs (`jobs` threads), journal and
 //!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
 //!   ([`Boundaries`], schema in `BOUNDARIES.md`) and `manifest.json` ([`Manifest`]).
 //! - Parameter studies (paper §4.2–4.3, Figs. 10–11): a sweep file with
@@ -25,8 +26,13 @@
 //!   ([`Study`], criteria values over `[speed][angle][wind]`) instead of `boundaries.json`.
 //! - [`Comparison`]: criteria ranked by conservativeness (`xwind compare`).
 //!
-//! The library prints nothing and never reaches into solver internals: it uses only `Model`,
-//! `Scenario`, `Options` and `Outcome`.
+//! The library prints nothing and never reaches into solver internals. It uses the solver's
+//! `lib.rs` exports and its `outcome` types, these and no others:
+//! - to run a grid point: `Model`, `Scenario`, `Options`, `Prelude`, `simulate_until`,
+//!   `simulate_from_until`, `StopWhen`, `CriteriaSet` and the error `InputError`;
+//! - to read a run: `Outcome`, `RunStatus`, `outcome::Limit`, `outcome::DerailmentMode`;
+//! - in the sweep file: `CRITERIA` (the criterion keys) and `TrackKind` (`model.track`);
+//! - for the warm start's load index: `SteadyOverturning`.
 
 pub mod boundaries;
 pub mod compare;

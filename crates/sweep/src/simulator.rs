@@ -1,8 +1,9 @@
 //! The one thing the sweep needs from the physics: "simulate this grid point at this wind".
 //!
 //! [`Simulator`] is a trait so that the search, journal and executor can be tested with synthetic
-//! functions ([`crate::synthetic`]); [`SolverSimulator`] is the real adapter around
-//! `xwind_solver::simulate`.
+//! functions ([`crate::synthetic`]); [`SolverSimulator`] is the real adapter around the solver's
+//! run entry points (`xwind_solver::simulate_from_until` from a shared [`Prelude`], or an
+//! injected [`SimulateFn`]).
 
 use std::sync::{Arc, Mutex};
 
@@ -38,8 +39,13 @@ pub type SimulateFn = fn(&Model, &Scenario, &Options, StopWhen) -> Result<Outcom
 
 /// The real simulator: builds the [`Scenario`] of a grid point and calls the solver.
 ///
-/// The solver function is injected (`SolverSimulator::new(model, sim, xwind_solver::simulate_until)`)
-/// so that this crate does not depend on when `simulate` lands, and so that tests can stub it.
+/// Two ways to run, chosen by [`Self::share_prelude`]:
+/// - [`SolverSimulator::solver`] (what the CLI uses, `share_prelude = true`): every run of a grid
+///   point continues from that point's [`Prelude`] (built by `Prelude::new` and kept for the
+///   last [`PRELUDES_KEPT`] points) through `xwind_solver::simulate_from_until`. The
+///   [`Self::simulate`] field is then never called.
+/// - [`SolverSimulator::new`] (`share_prelude = false`): every run calls the injected
+///   [`Self::simulate`] from scratch, e.g. `xwind_solver::simulate_until`, or a stub in tests.
 #[derive(Debug, Clone)]
 pub struct SolverSimulator {
     /// The resolved, validated model.
@@ -48,12 +54,13 @@ pub struct SolverSimulator {
     pub options: Options,
     /// Wind entry and duration of every run.
     pub simulation: SimulationSection,
-    /// The solver entry point.
+    /// The solver entry point of a run from scratch; used only when `share_prelude` is false.
     pub simulate: SimulateFn,
     /// Continue every run of a grid point from one shared [`Prelude`] (static equilibrium and
-    /// the roll-up to the wind entry, which do not depend on the wind speed) instead of calling
-    /// `simulate`; bit-identical results, and each run saves the static solve and the first
-    /// 0.2 s (about 13 % of a full 3.2 s run).
+    /// the roll-up to the wind entry, which do not depend on the wind speed) through
+    /// `xwind_solver::simulate_from_until`, instead of calling `simulate`; bit-identical results,
+    /// and each run saves the static solve and the time before the wind entry (measured:
+    /// `docs/DESIGN-NOTES.md`).
     pub share_prelude: bool,
     /// The steady overturning moment of the model's car body: the load index of the warm start.
     pub overturning: SteadyOverturning,

@@ -67,8 +67,9 @@
 //! only at derailment). A stopped run's record keeps just the criteria exceeded by then: a
 //! criterion it left out has no sample at that wind (it is not an unknown wall). The margins it
 //! keeps are maxima up to the stop, lower bounds of the whole run's: they steer secant steps like
-//! any other margin but never raise a non-monotone margin flag. Stopped runs end about 1 s into
-//! a 3.2 s run; on the paper's Fig. 13 grid a third of the runs stop early. A non-monotone
+//! any other margin but never raise a non-monotone margin flag. A stopped run ends soon after the
+//! car body's entry into the wind, where the criteria peak (how many runs stop:
+//! `docs/DESIGN-NOTES.md`). A non-monotone
 //! criterion may then go unobserved at a wind above its bracket; that changes which crossing it
 //! reports (as the order of the probes does), not what a result means.
 //!
@@ -292,9 +293,8 @@ impl PointSearch {
     /// shows after the stop is not needed, and a stopped run's record leaves it out rather than
     /// report a value cut short.
     ///
-    /// NOTE: a run above every open criterion's crossing stops at the last first exceedance,
-    /// about 1 s into a 3.2 s run (the peaks follow the car body's entry into the wind); in the
-    /// paper's Fig. 13 sweep a third of the runs (480 of 1432) are such runs.
+    /// NOTE: a run above every open criterion's crossing stops at the last first exceedance, soon
+    /// after the car body's entry into the wind (where the peaks are).
     pub fn stop_when(&self, wind_ms: f64) -> StopWhen {
         let keys = (0..self.states.len()).filter(|&i| {
             let samples = self.samples(i);

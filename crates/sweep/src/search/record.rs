@@ -128,11 +128,9 @@ impl RunRecord {
     /// and margins are the largest up to the stop, lower bounds of the whole run's.
     ///
     /// NOTE: the margins are kept for the search's secant steps although they are cut short (the
-    /// last criterion to cross its limit stops the run just past it). Measured on the paper's
-    /// Fig. 12a sweep (`xwind sweep sweeps/fig12a.json --jobs 2 --fresh`): 223 runs with them,
-    /// 243 with the margins of stopped runs dropped (bisection), 228 with no early stop. A short
-    /// margin pulls the next step toward this wind, and a run there that does not exceed closes
-    /// the bracket.
+    /// last criterion to cross its limit stops the run just past it): a short margin pulls the
+    /// next step toward this wind, and a run there that does not exceed closes the bracket. This
+    /// takes fewer runs than bisecting instead (measured: `docs/DESIGN-NOTES.md`).
     fn keep_what_a_stop_says(&mut self) {
         self.criteria.retain(|_, c| c.exceeded);
     }

@@ -1,8 +1,10 @@
-//! Warm start across the grid: grid points are searched in levels of a hierarchical (bisecting)
-//! order, and each point of a level gets, per criterion, a predicted critical speed
-//! interpolated from the points of lower levels around it ([`crate::search::Hint`]).
+//! Warm start across the grid: grid points are searched in steps of a hierarchical (bisecting)
+//! order, and each point gets, per criterion, a predicted critical speed interpolated from the
+//! points of earlier steps around it ([`crate::search::Hint`]).
 //!
 //! # Order
+//! Two words: an index of a grid axis has an *axis level*; a grid point has a *step*, its place
+//! in the search order (a step holds the points that may be searched together).
 //! On each grid axis (speeds, angles) the two ends have level 0; the middle index of a span
 //! between two indices of lower level gets the next level (9 speeds: ends 0, then 4, then 2 and
 //! 6, then the odd ones). The grid is searched row by row (a row: one vehicle speed), the rows in
@@ -11,12 +13,9 @@
 //! level times (largest angle level + 1); the four corners are step 0, searched from scratch. The
 //! ends of a row are predicted along speed from the rows of lower level; its other points along
 //! angle from the row's solved points, or, for a criterion not reached at an end of the row,
-//! along speed.
-//! Through the load index (below) the predictions along angle are the most accurate ones: on the
-//! fig13 results of a cold search, the mean |prediction − result| is 0.134 m/s with this order,
-//! 0.180 m/s with the previous one (rows of the end speeds along angle, every other point along
-//! speed), and fig13 took 1372 runs against 1507. That previous order was the better one while
-//! the critical speeds themselves were interpolated (they vary sharply with the angle).
+//! along speed. Through the load index (below) the predictions along angle are the most accurate
+//! ones (measurements: `docs/DESIGN-NOTES.md`).
+//!
 //! A point is searched once every point it may be predicted from has finished
 //! ([`Schedule::dependencies`], all of earlier steps; the executor starts the ready point of
 //! lowest step first), so its prediction does not depend on timing, and the results do not depend
@@ -39,11 +38,8 @@
 //! `xwind_solver::SteadyOverturning`, Eqs. 26–33): the index of each node at its critical speed is
 //! interpolated to the point and inverted there for the wind speed. A criterion is reached at
 //! roughly the same load wherever it is reached, while the wind speed that produces that load
-//! changes sharply with the attack angle (through V_res² and β). On the fig13 results of the
-//! plain method, the median error of the predictions fell from 12.6 to 0.07 m/s across 45° of
-//! angle (end-speed rows, first step), from 1.2 / 0.36 to 0.04 / 0.03 m/s at the next two
-//! steps, and from 1.0 / 0.24 / 0.07 to 0.20 / 0.08 / 0.05 m/s along speed (100, 50, 25 km/h).
-//! Where the index does not increase with the wind over the search range at the point, the
+//! changes sharply with the attack angle (through V_res² and β); the predictions of the index
+//! are far closer than those of the critical speeds (`docs/DESIGN-NOTES.md`). Where the index does not increase with the wind over the search range at the point, the
 //! critical speeds are interpolated directly (synthetic simulators offer no index by default).
 //!
 //! # Probe distance
@@ -53,9 +49,8 @@
 //! straight line, a tenth of the difference of its two values (both as wind speeds at the point:
 //! with a load index, the nodes' loads inverted there). δ is never below 0.45·tol, so that an
 //! exact prediction is bracketed within the tolerance by two runs; a wrong one costs a doubling
-//! of δ per probe until the crossing is bracketed. (A Newton step with the margin slope of the neighbours' final brackets was tried
-//! instead of the doubling: those 0.1 m/s brackets give too noisy a slope, and fig12a took 26.9
-//! instead of 24.6 runs per point.)
+//! of δ per probe until the crossing is bracketed (what was tried instead:
+//! `docs/DESIGN-NOTES.md`).
 
 use std::collections::BTreeMap;
 
@@ -118,9 +113,9 @@ struct Line {
 #[derive(Debug, Clone)]
 pub struct Schedule {
     /// Point indices (row-major) per step, ascending; empty steps dropped.
-    levels: Vec<Vec<usize>>,
-    /// Per point: its step (position in `levels`).
-    level_of: Vec<usize>,
+    steps: Vec<Vec<usize>>,
+    /// Per point: its step (position in `steps`).
+    step_of: Vec<usize>,
     /// Per point: the lines to predict it along, in order of preference (none at step 0).
     lines: Vec<Vec<Line>>,
     /// Per point: (vehicle speed km/h, attack angle °), where a node's load index is taken
@@ -202,7 +197,7 @@ impl Schedule {
         let (sl, al) = (axis_levels(speeds_kmh.len()), axis_levels(angles_deg.len()));
         let na = angles_deg.len();
         let n = speeds_kmh.len() * na;
-        let mut by_level: Vec<Vec<usize>> = Vec::new();
+        let mut by_step: Vec<Vec<usize>> = Vec::new();
         let mut lines = vec![Vec::new(); n];
         let mut at = Vec::with_capacity(n);
         // Nodes of lower axis level than `level` along an axis, nearest to index `i` first.
@@ -224,10 +219,10 @@ impl Schedule {
                 // Rows by speed level; in a row its two end angles first, then the others
                 // bisecting the angle spans (step = speed level · steps_per_row + angle level).
                 let step = ls as usize * steps_per_row + la as usize;
-                if by_level.len() <= step {
-                    by_level.resize(step + 1, Vec::new());
+                if by_step.len() <= step {
+                    by_step.resize(step + 1, Vec::new());
                 }
-                by_level[step].push(p);
+                by_step[step].push(p);
                 // Interior points of a row along angle, with the row's solved points; failing
                 // that (a criterion not reached at an end of the row), along speed with the
                 // rows of lower level. The row ends along speed.
@@ -239,39 +234,40 @@ impl Schedule {
                 }
             }
         }
-        by_level.retain(|l| !l.is_empty());
-        let mut level_of = vec![0; n];
-        for (l, pts) in by_level.iter().enumerate() {
+        by_step.retain(|l| !l.is_empty());
+        let mut step_of = vec![0; n];
+        for (l, pts) in by_step.iter().enumerate() {
             for &p in pts {
-                level_of[p] = l;
+                step_of[p] = l;
             }
         }
         Schedule {
-            levels: by_level,
-            level_of,
+            steps: by_step,
+            step_of,
             lines,
             at,
         }
     }
 
-    /// Every point in one level: no warm start (a cold search at every point).
+    /// Every point in one step: no warm start (a cold search at every point).
     pub fn cold(points: usize) -> Schedule {
         Schedule {
-            levels: vec![(0..points).collect()],
-            level_of: vec![0; points],
+            steps: vec![(0..points).collect()],
+            step_of: vec![0; points],
             lines: vec![Vec::new(); points],
             at: Vec::new(),
         }
     }
 
-    /// Point indices per level, in the order they are searched.
+    /// Point indices per step (steps of the search order, not axis levels), in the order they
+    /// are searched.
     pub fn levels(&self) -> &[Vec<usize>] {
-        &self.levels
+        &self.steps
     }
 
     /// The step of a point (its position in [`Self::levels`]).
     pub fn level(&self, point: usize) -> usize {
-        self.level_of[point]
+        self.step_of[point]
     }
 
     /// The points a point's prediction may use (every node of its lines, all of earlier steps):
