@@ -44,7 +44,8 @@ pub struct SearchConfig {
     /// Variable of the secant step.
     #[serde(default)]
     pub secant_variable: SecantVariable,
-    /// Whether the sweep warm-starts points from their neighbours ([`crate::warm`]).
+    /// Whether the sweep warm-starts points from their neighbours
+    /// ([`crate::search::schedule`]).
     #[serde(default = "yes")]
     pub warm_start: bool,
 }
