@@ -2,7 +2,7 @@
 //! ≥ 1, the predicted U_cr and probe step per criterion beside the result, and the runs.
 //! `cargo run --release --example warm_report -- results/fig13 [point|-] [u]` (`u`: interpolate the
 //! critical speeds themselves instead of the default model's overturning moment).
-use xwind_sweep::warm::Schedule;
+use xwind_sweep::Schedule;
 use xwind_sweep::{Boundaries, SearchConfig};
 
 fn main() {
@@ -14,7 +14,7 @@ fn main() {
         .map(|a| a.parse().expect("point index"));
     let plain = args.next().is_some_and(|a| a == "u");
     let overturning = xwind_solver::SteadyOverturning::new(&xwind_solver::Model::default_model());
-    let index: Option<&dyn xwind_sweep::warm::LoadIndex> = (!plain).then_some(&overturning);
+    let index: Option<&dyn xwind_sweep::LoadIndex> = (!plain).then_some(&overturning);
     let b = Boundaries::read(&dir.join("boundaries.json")).expect("boundaries.json");
     let g = &b.grid;
     let schedule = Schedule::new(&g.vehicle_speed_kmh, &g.attack_angle_deg);
@@ -26,7 +26,7 @@ fn main() {
         secant_variable: b.secant_variable,
         warm_start: true,
     };
-    let solved: Vec<Option<_>> = b.points.iter().cloned().map(Some).collect();
+    let solved: Vec<Option<_>> = b.points.iter().map(|p| Some(&p.criteria)).collect();
     let points = xwind_sweep::grid::grid_points(&g.vehicle_speed_kmh, &g.attack_angle_deg);
     let mut per_level = vec![(0usize, 0usize); schedule.levels().len()];
     let mut errors: Vec<f64> = Vec::new();

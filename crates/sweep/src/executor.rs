@@ -1,14 +1,20 @@
 //! Runs a sweep. A search runs one [`PointSearch`] per grid point, grid points in parallel; a
-//! parameter study runs every (grid point, wind) once, runs in parallel. Both share everything
-//! else: a local rayon pool of `jobs` threads, every simulation journaled, journaled runs replayed
+//! parameter study runs every (grid point, wind) once, runs in parallel. Both use the thread
+//! count of a local rayon pool of `jobs` threads (0: rayon's default), in two ways:
+//! - a search: that many scoped threads (`std::thread::scope`) take the grid points from a
+//!   board under a mutex, each point as soon as the points its warm start is predicted from
+//!   have finished; the rayon pool itself runs nothing;
+//! - a study: the rayon pool, one (grid point, wind) run per unit of work.
+//!
+//! Both share everything else: every simulation journaled, journaled runs replayed
 //! instead of simulated, cancellation, progress through the [`Observer`], then the results file
 //! (`boundaries.json` or `study.json`) and `manifest.json`. Results do not depend on the thread
 //! count or on interruptions: each point's search depends only on its own observations and, with
-//! the warm start ([`crate::warm`]), on the finished points it is predicted from (it starts only
-//! once they have finished); each study run depends only on its scenario; results are assembled
-//! in grid order.
+//! the warm start ([`crate::search::schedule`]), on the finished points it is predicted from (it
+//! starts only once they have finished); each study run depends only on its scenario; results are
+//! assembled in grid order.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::Arc;
 use std::time::Instant;
@@ -16,18 +22,19 @@ use std::time::Instant;
 use rayon::prelude::*;
 use xwind_solver::StopWhen;
 
-use crate::boundaries::{write_atomic, Boundaries, PointBoundaries, BOUNDARIES_FILE};
+use crate::boundaries::{Boundaries, PointBoundaries};
 use crate::error::SweepError;
 use crate::grid::GridPoint;
 use crate::journal::{Journal, JournalHeader, JournalRecord, Replay, JOURNAL_FORMAT};
-use crate::manifest::{Manifest, RunInfo, MANIFEST_FILE};
+use crate::layout::{write_atomic, BOUNDARIES_FILE, MANIFEST_FILE, STUDY_FILE};
+use crate::manifest::{Manifest, RunInfo};
 use crate::progress::{Observer, Progress};
-use crate::record::RunRecord;
+use crate::search::record::RunRecord;
+use crate::search::schedule::Schedule;
 use crate::search::{Hint, PointSearch, SearchConfig, Step};
 use crate::simulator::Simulator;
 use crate::spec::{SweepMode, SweepSpec, WindRange};
-use crate::study::{Study, STUDY_FILE};
-use crate::warm::Schedule;
+use crate::study::Study;
 use crate::PROGRAM_VERSION;
 
 /// How to run a sweep.
@@ -264,9 +271,14 @@ impl Shared<'_> {
                     if let Some(first) = b.ready.pop_first() {
                         b.running += 1;
                         let p = first.1;
+                        let solved: Vec<_> = b
+                            .solved
+                            .iter()
+                            .map(|s| s.as_ref().map(|s| &s.criteria))
+                            .collect();
                         break (
                             p,
-                            schedule.hints(&points[p], config, &b.solved, self.sim.load_index()),
+                            schedule.hints(&points[p], config, &solved, self.sim.load_index()),
                         );
                     }
                     b = wake.wait(b).unwrap_or_else(|e| e.into_inner());
@@ -402,8 +414,7 @@ pub fn run_sweep(
                 Schedule::cold(points.len())
             };
             let solved = shared.search_scheduled(&schedule, &points, &config, range, threads)?;
-            let done: Vec<PointBoundaries> = solved;
-            let b = Boundaries::build(spec, range, done);
+            let b = Boundaries::build(spec, range, solved);
             let text = b.to_json();
             (SweepOutput::Boundaries(b), text, BOUNDARIES_FILE)
         }
@@ -453,9 +464,4 @@ pub fn run_sweep(
         output_path,
         manifest_path,
     })
-}
-
-/// The results folder of a sweep by default: `<results_root>/<name>/`.
-pub fn default_out_dir(results_root: &Path, spec: &SweepSpec) -> PathBuf {
-    results_root.join(&spec.name)
 }

@@ -10,13 +10,14 @@
 //!
 //! - [`SweepFile`] → [`SweepSpec`]: the sweep definition (JSON, validated; errors name the key).
 //! - [`Simulator`]: "simulate this grid point at this wind" → [`RunRecord`]; [`SolverSimulator`]
-//!   wraps `xwind_solver::simulate`, [`synthetic::SyntheticSimulator`] is a closed-form stand-in
+//!   runs the solver (from a prelude shared by a point's runs), [`synthetic::SyntheticSimulator`]
+//!   is a closed-form stand-in
 //!   for tests.
 //! - [`PointSearch`]: the critical-speed search at one point, a plain serializable state machine
 //!   (see [`search`] for the algorithm).
-//! - [`warm::Schedule`]: the order of the grid points (hierarchical levels) and the predicted
+//! - [`Schedule`]: the order of the grid points (hierarchical steps) and the predicted
 //!   critical speeds that warm-start each point's search from the points around it.
-//! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
+//! - [`run_sweep`]: the executor — parallel over points or runs (`jobs` threads), journal and
 //!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
 //!   ([`Boundaries`], schema in `BOUNDARIES.md`) and `manifest.json` ([`Manifest`]).
 //! - Parameter studies (paper §4.2–4.3, Figs. 10–11): a sweep file with
@@ -25,8 +26,13 @@
 //!   ([`Study`], criteria values over `[speed][angle][wind]`) instead of `boundaries.json`.
 //! - [`Comparison`]: criteria ranked by conservativeness (`xwind compare`).
 //!
-//! The library prints nothing and never reaches into solver internals: it uses only `Model`,
-//! `Scenario`, `Options` and `Outcome`.
+//! The library prints nothing and never reaches into solver internals. It uses the solver's
+//! `lib.rs` exports and its `outcome` types, these and no others:
+//! - to run a grid point: `Model`, `Scenario`, `Options`, `Prelude`, `simulate_until`,
+//!   `simulate_from_until`, `StopWhen`, `CriteriaSet` and the error `InputError`;
+//! - to read a run: `Outcome`, `RunStatus`, `outcome::Limit`, `outcome::DerailmentMode`;
+//! - in the sweep file: `CRITERIA` (the criterion keys) and `TrackKind` (`model.track`);
+//! - for the warm start's load index: `SteadyOverturning`.
 
 pub mod boundaries;
 pub mod compare;
@@ -35,16 +41,15 @@ pub mod executor;
 pub mod grid;
 pub mod hash;
 pub mod journal;
+pub mod layout;
 pub mod manifest;
 pub mod overrides;
 pub mod progress;
-pub mod record;
 pub mod search;
 pub mod simulator;
 pub mod spec;
 pub mod study;
 pub mod synthetic;
-pub mod warm;
 
 pub use boundaries::{Areas, Boundaries, PointBoundaries, Surfaces, SweepTotals};
 pub use compare::{Comparison, ComparisonRow};
@@ -52,9 +57,11 @@ pub use error::{SpecError, SweepError};
 pub use executor::{journal_header, run_sweep, RunOptions, SweepOutput, SweepReport};
 pub use grid::GridPoint;
 pub use journal::{Journal, JournalHeader, JournalRecord};
+pub use layout::{BOUNDARIES_FILE, JOURNAL_FILE, MANIFEST_FILE, STUDY_FILE};
 pub use manifest::Manifest;
 pub use progress::{NoObserver, Observer, Progress};
-pub use record::{CriterionObs, RunRecord};
+pub use search::record::{CriterionObs, RunRecord};
+pub use search::schedule::{LoadIndex, Schedule};
 pub use search::{
     CriticalSpeed, Hint, Observation, PointSearch, Proposal, SearchConfig, SearchFlag,
     SearchStatus, SecantVariable, Step, StepMethod, MARGIN_NOISE, WIND_RESOLUTION_MS,
@@ -66,7 +73,7 @@ pub use spec::{
 };
 pub use study::{
     Cube, Study, StudyAxes, StudyCriterion, StudyOutcomes, StudyRunStatus, StudyTotals,
-    RANGE_CRITERIA, STUDY_FILE, STUDY_SCHEMA,
+    RANGE_CRITERIA, STUDY_SCHEMA,
 };
 
 /// Version of this program (the workspace version).
