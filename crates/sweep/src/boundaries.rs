@@ -434,9 +434,20 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
     use std::io::Write;
     let tmp = path.with_extension("json.tmp");
     let mut f = std::fs::File::create(&tmp).map_err(|e| SweepError::io(&tmp, e))?;
-    f.write_all(text.as_bytes())
-        .and_then(|_| f.sync_data())
-        .map_err(|e| SweepError::io(&tmp, e))?;
+    if let Err(e) = f.write_all(text.as_bytes()).and_then(|_| f.sync_data()) {
+        drop(f);
+        let removed = std::fs::remove_file(&tmp).is_ok();
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        return Err(crate::integrity::write_failed(
+            path,
+            e,
+            removed,
+            &format!("{name} was left as it was (the new one was not written) and every run is in the journal"),
+        ));
+    }
     drop(f);
     std::fs::rename(&tmp, path).map_err(|e| SweepError::io(path, e))
 }

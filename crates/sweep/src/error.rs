@@ -55,7 +55,9 @@ pub enum SweepError {
     },
     /// The journal is damaged before its last line (a torn last line is only a warning).
     #[error(
-        "{path}:{line}: damaged journal record ({message}); run again with --fresh to start over"
+        "{path}:{line}: damaged journal record ({message}); run again with --repair to move the \
+         damaged lines to journal.damaged.jsonl and keep every valid record (or --fresh to start \
+         over, keeping the old journal aside)"
     )]
     JournalCorrupt {
         /// The journal file.
@@ -64,6 +66,41 @@ pub enum SweepError {
         line: usize,
         /// What is wrong.
         message: String,
+    },
+    /// There was no room to write a results file (a full disk, a quota, a file-size limit); what
+    /// was written before is intact, and running the same command again resumes.
+    #[error(
+        "{path}: {source}: the disk is full or a file-size limit was reached; {kept}. Free some \
+         space (or raise the limit) and run the same command again to resume"
+    )]
+    NoSpace {
+        /// The file being written.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+        /// What was kept, for the user.
+        kept: String,
+    },
+    /// Another process holds the results folder's lock ([`crate::lock`]).
+    #[error(
+        "{dir} is in use by another xwind process ({holder}); wait for it to finish or use \
+         another output directory"
+    )]
+    Locked {
+        /// The results folder.
+        dir: PathBuf,
+        /// Who holds it (pid, host, start time, command), as written in its lock file.
+        holder: String,
+    },
+    /// The results folder's lock could not be taken (e.g. a file system without locks).
+    #[error("{path}: cannot lock the results folder: {source}{hint}")]
+    Lock {
+        /// The lock file.
+        path: PathBuf,
+        /// The I/O error.
+        source: std::io::Error,
+        /// What to do.
+        hint: String,
     },
     /// The simulator refused its input (e.g. a time step beyond the model's stability limit).
     #[error("simulation at V_T = {vehicle_speed_kmh} km/h, α_w = {attack_angle_deg}°, U = {wind_ms} m/s: {source}")]

@@ -353,7 +353,8 @@ fn guarded<T>(
 }
 
 /// Run (or resume) a sweep into `options.out_dir`: journal, then `boundaries.json` (a search) or
-/// `study.json` (a parameter study), and `manifest.json`.
+/// `study.json` (a parameter study), and `manifest.json`. The caller holds the folder's
+/// [`crate::ResultsLock`] (the command line does, for the whole command).
 pub fn run_sweep(
     spec: &SweepSpec,
     sim: &dyn Simulator,

@@ -26,8 +26,9 @@ use crate::record::{CriterionObs, RunRecord};
 /// Journal file name inside the results folder.
 pub const JOURNAL_FILE: &str = "journal.jsonl";
 
-/// Format version of the journal lines.
-pub const JOURNAL_FORMAT: u32 = 1;
+/// Format version of the journal lines: 2 = every record bound to the header's configuration hash
+/// and checksummed; 1 = records without either (still read).
+pub const JOURNAL_FORMAT: u32 = 2;
 
 /// The first line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -70,6 +71,14 @@ pub struct JournalRecord {
     pub outcome: RunStatus,
     /// Criteria (empty for a diverged run).
     pub criteria: std::collections::BTreeMap<String, CriterionObs>,
+    /// Configuration hash of the sweep that ran it; the header's, or the record is damage
+    /// (format 2; absent in format-1 records). Set by [`Journal::append`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub config_hash: Option<String>,
+    /// `crc32:` and 8 hex digits of the record's JSON line without this field (format 2; absent in
+    /// format-1 records). Set by [`Journal::append`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub check: Option<String>,
 }
 
 impl JournalRecord {
@@ -82,6 +91,8 @@ impl JournalRecord {
             wind_ms,
             outcome: record.outcome.clone(),
             criteria: record.criteria.clone(),
+            config_hash: None,
+            check: None,
         }
     }
 
@@ -121,6 +132,8 @@ impl Replay {
 #[derive(Debug)]
 pub struct Journal {
     path: PathBuf,
+    /// The header's configuration hash, written into every record.
+    config_hash: String,
     file: Mutex<File>,
 }
 
@@ -135,7 +148,7 @@ pub struct OpenedJournal {
     pub warnings: Vec<String>,
 }
 
-fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
+pub(crate) fn io_err(path: &Path) -> impl FnOnce(std::io::Error) -> SweepError + '_ {
     move |e| SweepError::io(path, e)
 }
 
@@ -208,6 +221,20 @@ impl Journal {
             .and_then(|mut f| f.read_to_end(&mut text))
             .map_err(io_err(&path))?;
         let loaded = parse_journal(&path, &text, header, points)?;
+        if let Some(first) = loaded.damaged.first() {
+            let more = match loaded.damaged.len() {
+                1 => String::new(),
+                n => format!(
+                    "; {n} damaged lines in all: {}",
+                    crate::integrity::line_list(&loaded.damaged)
+                ),
+            };
+            return Err(SweepError::JournalCorrupt {
+                path: path.clone(),
+                line: first.line,
+                message: format!("{}{more}", first.message),
+            });
+        }
         warnings.extend(loaded.warnings);
         let Some(valid_len) = loaded.valid_len else {
             // Only a torn header: nothing was recorded; begin again.
@@ -227,6 +254,7 @@ impl Journal {
         }
         let journal = Journal {
             path: path.clone(),
+            config_hash: header.config_hash.clone(),
             file: Mutex::new(file),
         };
         {
@@ -253,18 +281,39 @@ impl Journal {
         file.sync_data().map_err(io_err(path))?;
         Ok(Journal {
             path: path.to_path_buf(),
+            config_hash: header.config_hash.clone(),
             file: Mutex::new(file),
         })
     }
 
-    /// Append one record: written, flushed and synced before returning.
+    /// Append one record, bound to the journal's configuration and checksummed
+    /// ([`crate::integrity::seal`]): written, flushed and synced before returning. If the write
+    /// fails (a full disk, a file-size limit), the journal is cut back to its last complete
+    /// record, so that it stays resumable.
     pub fn append(&self, record: &JournalRecord) -> Result<(), SweepError> {
-        let mut line = serde_json::to_string(record).expect("journal record serialises");
+        use std::io::Seek;
+        let mut line = crate::integrity::seal(record, &self.config_hash);
         line.push('\n');
         let mut f = self.file.lock().unwrap_or_else(|p| p.into_inner());
-        f.write_all(line.as_bytes()).map_err(io_err(&self.path))?;
-        f.flush().map_err(io_err(&self.path))?;
-        f.sync_data().map_err(io_err(&self.path))
+        let end = f.stream_position().map_err(io_err(&self.path))?;
+        let written = f
+            .write_all(line.as_bytes())
+            .and_then(|()| f.flush())
+            .and_then(|()| f.sync_data());
+        if let Err(e) = written {
+            // NOTE: shrinking a file needs no space; the cut-back keeps a torn line from being
+            // left behind (or followed by the next worker's record).
+            let cut = f
+                .set_len(end)
+                .and_then(|()| f.seek(std::io::SeekFrom::Start(end)).map(|_| ()));
+            return Err(crate::integrity::write_failed(
+                &self.path,
+                e,
+                cut.is_ok(),
+                "the journal was cut back to its last complete record: every finished run is kept",
+            ));
+        }
+        Ok(())
     }
 
     /// The journal's path.
@@ -273,28 +322,59 @@ impl Journal {
     }
 }
 
-struct Loaded {
-    replay: Replay,
-    /// Byte length of the valid prefix (`None`: not even a complete header).
-    valid_len: Option<u64>,
-    warnings: Vec<String>,
+/// A complete journal line that is not a valid record of this sweep.
+#[derive(Debug, Clone)]
+pub(crate) struct Damaged {
+    /// 1-based line number.
+    pub line: usize,
+    /// Byte range of the line in the file, newline included.
+    pub bytes: std::ops::Range<usize>,
+    /// What is wrong.
+    pub message: String,
 }
 
-/// Parse a journal's text: header check, records, torn last line.
-fn parse_journal(
+pub(crate) struct Loaded {
+    pub replay: Replay,
+    /// Byte length of the valid prefix (`None`: not even a complete header). Damaged lines inside
+    /// it are listed in `damaged`.
+    pub valid_len: Option<u64>,
+    pub warnings: Vec<String>,
+    /// Byte range of the header line.
+    pub header: std::ops::Range<usize>,
+    /// Byte ranges of the valid records, in order.
+    pub records: Vec<std::ops::Range<usize>>,
+    /// Complete lines that are damage.
+    pub damaged: Vec<Damaged>,
+    /// The torn last line (an interrupted write), if any.
+    pub torn: Option<Damaged>,
+}
+
+/// Parse a journal's text: header check, records (each verified: parses, grid point of this
+/// sweep, bound to this configuration, checksum), torn last line. Damaged lines are collected,
+/// not returned as an error, so that a repair can move them aside.
+pub(crate) fn parse_journal(
     path: &Path,
     text: &[u8],
     header: &JournalHeader,
     points: &[GridPoint],
 ) -> Result<Loaded, SweepError> {
-    let mut replay = Replay::default();
-    let mut warnings = Vec::new();
+    let mut loaded = Loaded {
+        replay: Replay::default(),
+        valid_len: None,
+        warnings: Vec::new(),
+        header: 0..0,
+        records: Vec::new(),
+        damaged: Vec::new(),
+        torn: None,
+    };
+    let mut format = JOURNAL_FORMAT;
+    let mut unbound = 0usize;
     let mut offset = 0usize;
-    let mut valid_len: Option<u64> = None;
     let lines: Vec<&[u8]> = text.split_inclusive(|&b| b == b'\n').collect();
     let n = lines.len();
     for (i, raw) in lines.iter().enumerate() {
         let line_no = i + 1;
+        let bytes = offset..offset + raw.len();
         // NOTE: a record is written with its newline in one write, so only a last line without
         // its newline can be torn (a kill during the write); a complete line that does not parse
         // is damage, never silently dropped.
@@ -317,14 +397,22 @@ fn parse_journal(
                             expected: header.config_hash.clone(),
                         });
                     }
+                    if found.format == 0 || found.format > JOURNAL_FORMAT {
+                        return Err(SweepError::JournalCorrupt {
+                            path: path.to_path_buf(),
+                            line: line_no,
+                            message: format!(
+                                "journal format {} is not one this program reads (1 … {JOURNAL_FORMAT})",
+                                found.format
+                            ),
+                        });
+                    }
+                    format = found.format;
+                    loaded.header = bytes.clone();
                 }
                 Err(e) if unfinished => {
-                    warnings.push(torn(&format!("journal header: {e}")));
-                    return Ok(Loaded {
-                        replay,
-                        valid_len: None,
-                        warnings,
-                    });
+                    loaded.warnings.push(torn(&format!("journal header: {e}")));
+                    return Ok(loaded);
                 }
                 Err(e) => {
                     return Err(SweepError::JournalCorrupt {
@@ -335,46 +423,60 @@ fn parse_journal(
                 }
             }
         } else if !line.iter().all(u8::is_ascii_whitespace) {
-            match serde_json::from_slice::<JournalRecord>(line) {
-                Ok(rec) => {
+            let verdict = serde_json::from_slice::<JournalRecord>(line)
+                .map_err(|e| e.to_string())
+                .and_then(|rec| {
                     let ok = points.get(rec.point).is_some_and(|p| {
                         p.vehicle_speed_kmh == rec.vehicle_speed_kmh
                             && p.attack_angle_deg == rec.attack_angle_deg
                     });
                     if !ok {
-                        return Err(SweepError::JournalCorrupt {
-                            path: path.to_path_buf(),
-                            line: line_no,
-                            message: format!(
-                                "grid point {} (V_T = {} km/h, α_w = {}°) is not in this sweep's grid",
-                                rec.point, rec.vehicle_speed_kmh, rec.attack_angle_deg
-                            ),
-                        });
+                        return Err(format!(
+                            "grid point {} (V_T = {} km/h, α_w = {}°) is not in this sweep's grid",
+                            rec.point, rec.vehicle_speed_kmh, rec.attack_angle_deg
+                        ));
                     }
-                    replay
+                    crate::integrity::verify(&rec, &header.config_hash, format)?;
+                    Ok(rec)
+                });
+            match verdict {
+                Ok(rec) => {
+                    if rec.check.is_none() {
+                        unbound += 1;
+                    }
+                    loaded.records.push(bytes.clone());
+                    loaded
+                        .replay
                         .runs
                         .entry((rec.point, rec.wind_ms.to_bits()))
                         .or_insert_with(|| rec.run_record());
                 }
-                Err(e) if unfinished => {
-                    warnings.push(torn(&e.to_string()));
+                Err(message) if unfinished => {
+                    loaded.warnings.push(torn(&message));
+                    loaded.torn = Some(Damaged {
+                        line: line_no,
+                        bytes,
+                        message,
+                    });
                     break;
                 }
-                Err(e) => {
-                    return Err(SweepError::JournalCorrupt {
-                        path: path.to_path_buf(),
-                        line: line_no,
-                        message: e.to_string(),
-                    })
-                }
+                Err(message) => loaded.damaged.push(Damaged {
+                    line: line_no,
+                    bytes: bytes.clone(),
+                    message,
+                }),
             }
         }
         offset += raw.len();
-        valid_len = Some(offset as u64);
+        loaded.valid_len = Some(offset as u64);
     }
-    Ok(Loaded {
-        replay,
-        valid_len,
-        warnings,
-    })
+    if unbound > 0 {
+        loaded.warnings.push(format!(
+            "{}: journal format 1 (written before records were bound to their configuration): its \
+             {unbound} records without a configuration hash and checksum are bound only by its \
+             header; records added now carry both",
+            path.display()
+        ));
+    }
+    Ok(loaded)
 }

@@ -19,6 +19,9 @@
 //! - [`run_sweep`]: the executor — parallel over points (rayon, `jobs` threads), journal and
 //!   resume ([`journal`]), progress through an [`Observer`]; writes `boundaries.json`
 //!   ([`Boundaries`], schema in `BOUNDARIES.md`) and `manifest.json` ([`Manifest`]).
+//! - [`ResultsLock`] ([`lock`]): one process writes a results folder at a time; [`integrity`]:
+//!   every journal record bound to its configuration and checksummed, [`repair_journal`] for a
+//!   damaged journal, and writes that run out of room leaving the previous files intact.
 //! - Parameter studies (paper §4.2–4.3, Figs. 10–11): a sweep file with
 //!   `"study": { "wind_speed_ms": [..] }` ([`SweepMode::Study`]) simulates every grid point at
 //!   every listed wind, no search; the same executor, journal and resume write `study.json`
@@ -34,7 +37,9 @@ pub mod error;
 pub mod executor;
 pub mod grid;
 pub mod hash;
+pub mod integrity;
 pub mod journal;
+pub mod lock;
 pub mod manifest;
 pub mod overrides;
 pub mod progress;
@@ -51,7 +56,9 @@ pub use compare::{Comparison, ComparisonRow};
 pub use error::{SpecError, SweepError};
 pub use executor::{journal_header, run_sweep, RunOptions, SweepOutput, SweepReport};
 pub use grid::GridPoint;
+pub use integrity::{repair_journal, RepairReport};
 pub use journal::{Journal, JournalHeader, JournalRecord};
+pub use lock::ResultsLock;
 pub use manifest::Manifest;
 pub use progress::{NoObserver, Observer, Progress};
 pub use record::{CriterionObs, RunRecord};

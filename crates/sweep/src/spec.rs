@@ -239,7 +239,7 @@ impl SweepFile {
     /// Parse sweep-file JSON. Errors name the key path (`grid.vehicle_speed_kmh[2]`).
     pub fn from_json(text: &str) -> Result<SweepFile, SpecError> {
         let de = &mut serde_json::Deserializer::from_str(text);
-        serde_path_to_error::deserialize(de).map_err(|e| {
+        let file = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
             let path = e.path().to_string();
             let key = if path == "." {
                 String::from("(top level)")
@@ -247,7 +247,15 @@ impl SweepFile {
                 path
             };
             SpecError::new(key, e.into_inner().to_string())
-        })
+        })?;
+        // Text after the sweep's object is refused, not ignored (SPEC §10).
+        de.end().map_err(|e| {
+            SpecError::new(
+                "(top level)",
+                format!("{e} after the sweep's JSON object: a sweep file holds one object"),
+            )
+        })?;
+        Ok(file)
     }
 
     /// The model file named by the sweep, if any (the caller reads it).
