@@ -42,7 +42,7 @@ pub struct ReproduceArgs {
     /// Output directory (default results/paper or results/paper-quick).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Worker threads (default: one per CPU).
+    /// Worker threads: 0 = one per CPU (default), at most 4 per CPU.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Start every sweep over instead of resuming.
@@ -67,12 +67,16 @@ pub struct PlotArgs {
 pub struct SweepArgs {
     /// Sweep definition file (JSON; see sweeps/README.md).
     pub file: PathBuf,
-    /// Worker threads (default: one per CPU).
+    /// Worker threads: 0 = one per CPU (default), at most 4 per CPU.
     #[arg(long, default_value_t = 0)]
     pub jobs: usize,
     /// Start over: move an existing journal aside instead of resuming it.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "repair")]
     pub fresh: bool,
+    /// Repair a damaged journal before resuming: damaged lines are moved to
+    /// journal.damaged.jsonl, every valid record is kept.
+    #[arg(long)]
+    pub repair: bool,
     /// Results directory (default: results/<name>).
     #[arg(long)]
     pub out: Option<PathBuf>,

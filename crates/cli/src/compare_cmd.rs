@@ -12,6 +12,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let path = a.dir.join("boundaries.json");
     // The error names the file itself.
     let b = Boundaries::read(&path).map_err(|e| BadInput(e.to_string()))?;
+    let _lock = crate::results_dir::lock(&a.dir)?;
     let c = Comparison::from_boundaries(&b);
     let md = c.to_markdown();
     println!("{md}");

@@ -10,6 +10,7 @@ mod model_io;
 mod output;
 mod plot_cmd;
 mod reproduce_cmd;
+mod results_dir;
 mod simulate_cmd;
 mod sweep_cmd;
 

@@ -31,6 +31,16 @@ fn read_profile_points(path: &Path) -> Result<Vec<[f64; 2]>, String> {
             ));
         }
         match (f[0].parse::<f64>(), f[1].parse::<f64>()) {
+            // Trailing content after the two numbers is refused, not ignored (SPEC §10).
+            (Ok(_), Ok(_)) if f.len() > 2 => {
+                return Err(format!(
+                    "{}: line {}: expected two numbers (y_mm, z_mm), found {} fields: a profile \
+                     file has two columns",
+                    path.display(),
+                    n + 1,
+                    f.len()
+                ))
+            }
             (Ok(y), Ok(z)) if y.is_finite() && z.is_finite() => pts.push([y, z]),
             // A header line: text before the first numbers (not "nan" or "inf", which parse).
             (Err(_), _) | (_, Err(_)) if pts.is_empty() => continue,
@@ -94,9 +104,22 @@ pub fn load_model(path: Option<&Path>) -> anyhow::Result<Model> {
         .map_err(|e| BadInput(format!("{}: {e}", path.display())).into())
 }
 
-/// `xwind model show`.
+/// Check a model as `simulate` does before its first step (profiles, stability), leaving out
+/// what depends on the run: the time step is the smallest allowed, so only a model no time step
+/// can integrate is refused.
+pub fn check_model(model: &Model, path: Option<&Path>) -> Result<(), BadInput> {
+    let options = xwind_solver::Options {
+        dt_s: 1e-7,
+        ..xwind_solver::Options::default()
+    };
+    xwind_solver::preflight(model, &xwind_solver::Scenario::default(), &options)
+        .map_err(|e| BadInput(crate::simulate_cmd::in_model_file(&e, path)))
+}
+
+/// `xwind model show`: the model validated as `simulate` validates it, then printed.
 pub fn show(a: ModelShowArgs) -> anyhow::Result<()> {
     let model = load_model(a.model.as_deref())?;
+    check_model(&model, a.model.as_deref())?;
     let text = serde_json::to_string_pretty(&model.to_file()).context("serialising the model")?;
     println!("{text}");
     Ok(())

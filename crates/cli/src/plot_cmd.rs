@@ -41,6 +41,7 @@ pub fn run(a: PlotArgs) -> anyhow::Result<()> {
         if !dir.is_dir() {
             return Err(BadInput(format!("{}: not a directory", dir.display())).into());
         }
+        let _lock = crate::results_dir::lock(dir)?;
         println!("{}:", dir.display());
         draw(dir)?;
     }

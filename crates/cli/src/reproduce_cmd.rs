@@ -473,6 +473,8 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
             "results/paper"
         })
     });
+    crate::results_dir::check_jobs(a.jobs)?;
+    crate::results_dir::check_out_dir(&out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let model = Model::default_model();
     println!("§4.1 time histories (Figs. 6–9): 300 km/h, α_w = 90°, U = 12, 16, 20, 24 m/s");
@@ -531,7 +533,8 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
         println!("\n{}: {}", name, spec.description);
         let dir = out.join(name);
         let src = PathBuf::from(format!("sweeps/{name}.json (built in)"));
-        let report = crate::sweep_cmd::run_spec(&spec, &src, &dir, a.jobs, a.fresh, a.quiet, true)?;
+        let report =
+            crate::sweep_cmd::run_spec(&spec, &src, &dir, a.jobs, a.fresh, false, a.quiet, true)?;
         match (name, report.output) {
             ("fig10", SweepOutput::Study(s)) => results.fig10 = Some(s),
             ("fig11", SweepOutput::Study(s)) => results.fig11 = Some(s),

@@ -10,6 +10,9 @@ use crate::BadInput;
 
 /// Run one simulation and report.
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &a.out {
+        crate::results_dir::check_out_dir(dir)?;
+    }
     let mut model = load_model(a.model.as_deref())?;
     if let Some(t) = a.track {
         model = model.with_track(t.into());

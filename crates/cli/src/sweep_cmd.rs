@@ -7,8 +7,9 @@ use std::time::Duration;
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use xwind_solver::{Options, Scenario};
 use xwind_sweep::{
-    run_sweep, GridPoint, Observer, PointBoundaries, Progress, RunOptions, RunRecord,
-    SolverSimulator, SweepError, SweepFile, SweepOutput, SweepReport, SweepSpec,
+    journal_header, repair_journal, run_sweep, GridPoint, Observer, PointBoundaries, Progress,
+    RunOptions, RunRecord, SolverSimulator, SweepError, SweepFile, SweepOutput, SweepReport,
+    SweepSpec,
 };
 
 use crate::args::SweepArgs;
@@ -195,17 +196,37 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
     println!("  wrote {}", out.display());
 }
 
+/// A sweep error for the user: bad input (exit 2) when it is about the user's files or folder.
+fn sweep_error(e: SweepError) -> anyhow::Error {
+    match e {
+        SweepError::Spec(_)
+        | SweepError::JournalMismatch { .. }
+        | SweepError::JournalCorrupt { .. }
+        | SweepError::Locked { .. } => BadInput(e.to_string()).into(),
+        e => e.into(),
+    }
+}
+
 /// Run a validated sweep into `out` with progress bars; prints the report, draws the figures.
+/// The results folder is locked for the whole of it ([`crate::results_dir::lock`]); `repair`
+/// repairs a damaged journal first.
 pub fn run_spec(
     spec: &SweepSpec,
     source: &Path,
     out: &Path,
     jobs: usize,
     fresh: bool,
+    repair: bool,
     quiet: bool,
     plot: bool,
 ) -> anyhow::Result<SweepReport> {
+    crate::results_dir::check_jobs(jobs)?;
     preflight(spec, source)?;
+    let _lock = crate::results_dir::lock(out)?;
+    if repair {
+        let r = repair_journal(out, &journal_header(spec), &spec.points()).map_err(sweep_error)?;
+        eprintln!("xwind: {}", r.summary());
+    }
     let sim = SolverSimulator::solver(spec.model.clone(), spec.simulation.clone());
     let bars = Bars::new(spec.points().len(), spec.simulations_total(), quiet);
     let options = RunOptions {
@@ -214,13 +235,11 @@ pub fn run_spec(
         fresh,
         cancel: None,
     };
-    let report = match run_sweep(spec, &sim, &options, &bars) {
-        Ok(r) => r,
-        Err(e @ (SweepError::Spec(_) | SweepError::JournalMismatch { .. })) => {
-            return Err(BadInput(e.to_string()).into())
-        }
-        Err(e) => return Err(e.into()),
-    };
+    let report = run_sweep(spec, &sim, &options, &bars).map_err(|e| {
+        bars.points.finish_and_clear();
+        bars.sims.finish_and_clear();
+        sweep_error(e)
+    })?;
     bars.points.finish_and_clear();
     bars.sims.finish_and_clear();
     for w in &report.warnings {
@@ -240,5 +259,8 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(&spec.name));
-    run_spec(&spec, &a.file, &out, a.jobs, a.fresh, a.quiet, !a.no_plot).map(|_| ())
+    run_spec(
+        &spec, &a.file, &out, a.jobs, a.fresh, a.repair, a.quiet, !a.no_plot,
+    )
+    .map(|_| ())
 }
