@@ -78,7 +78,8 @@ fn journal_lines(dir: &Path) -> Vec<String> {
 }
 
 #[test]
-fn a_second_sweep_into_a_busy_folder_is_refused_and_the_first_is_unharmed() {
+fn a_second_sweep_into_a_busy_folder_is_refused_the_first_unharmed_and_a_killed_holder_taken_over()
+{
     let dir = tempdir("lock");
     let file = write_sweep(&dir, "pair", "{}", true);
     let solo = dir.join("solo");
@@ -131,6 +132,27 @@ fn a_second_sweep_into_a_busy_folder_is_refused_and_the_first_is_unharmed() {
     // Released at the end: the lock file is empty and the folder free again.
     assert_eq!(std::fs::read_to_string(&lock).unwrap(), "");
     ok(&sweep(&file, &busy, &[]));
+
+    // The lock of a process on this host that was killed is taken over, and the user told.
+    let mut gone = Command::new("true").spawn().unwrap();
+    let dead = gone.id();
+    gone.wait().unwrap();
+    let stale = format!(
+        r#"{{"pid":{dead},"host":"{}","started":"2026-01-01T00:00:00Z","command":"xwind sweep killed.json"}}"#,
+        xwind_sweep::lock::host_name()
+    );
+    std::fs::write(&lock, stale + "\n").unwrap();
+    let o = sweep(&file, &busy, &[]);
+    ok(&o);
+    let e = stderr(&o);
+    assert!(
+        e.contains("took over the lock")
+            && e.contains(&format!("pid {dead} "))
+            && e.contains("killed.json")
+            && e.contains("ended without releasing it"),
+        "{e}"
+    );
+    assert_eq!(std::fs::read_to_string(&lock).unwrap(), "");
 }
 
 #[test]
