@@ -284,13 +284,15 @@ impl Run {
             let car_roll = st.q[ix(0, dof::ROLL)];
             let car_lat = st.q[ix(0, dof::Y)];
             if let (Some(h), Some(every)) = (self.history.as_mut(), self.rec_every) {
-                if self.step % every == 0 {
+                if self.step.is_multiple_of(every) {
                     let aero = (sys.wind_loads, sys.steady_wind);
                     let row = channels::history_row(t, &st.q, self.judge.samples(), &self.p0, aero);
                     h.rows.push(row);
                 }
             }
-            if let Some(reason) = diverged(&st.q, &st.v, self.step % TRACK_CHECK_EVERY == 0) {
+            if let Some(reason) =
+                diverged(&st.q, &st.v, self.step.is_multiple_of(TRACK_CHECK_EVERY))
+            {
                 self.status = RunStatus::Diverged { at_s: t, reason };
                 return;
             }

@@ -300,7 +300,7 @@ impl CoupledSystem {
             // Tracking between scans: results depend on the previous step, nothing is reused.
             self.memo = [None; 4];
         }
-        let scan = stateless || self.evals % self.contact_scan_interval == 0;
+        let scan = stateless || self.evals.is_multiple_of(self.contact_scan_interval);
         self.evals += 1;
         for w in 0..4 {
             let b = wheelset_body(w);

@@ -26,6 +26,12 @@ pub const MANIFEST_FILE: &str = "manifest.json";
 /// Files of a results folder that belong to one configuration and are moved aside together.
 pub const RESULT_FILES: [&str; 4] = [JOURNAL_FILE, BOUNDARIES_FILE, STUDY_FILE, MANIFEST_FILE];
 
+/// Name of the lock file inside a results folder.
+pub const LOCK_FILE: &str = "xwind.lock";
+
+/// File that damaged journal lines are moved to by a repair (appended to, never overwritten).
+pub const DAMAGED_FILE: &str = "journal.damaged.jsonl";
+
 /// Move the existing `files` of `dir` aside as `<file>.<n>.old`, with the smallest `n ≥ 1` free
 /// for all of them; returns the new path of each file moved.
 pub fn move_aside(dir: &Path, files: &[&str]) -> Result<Vec<PathBuf>, SweepError> {
@@ -53,9 +59,20 @@ pub fn write_atomic(path: &Path, text: &str) -> Result<(), SweepError> {
     use std::io::Write;
     let tmp = path.with_extension("json.tmp");
     let mut f = std::fs::File::create(&tmp).map_err(|e| SweepError::io(&tmp, e))?;
-    f.write_all(text.as_bytes())
-        .and_then(|_| f.sync_data())
-        .map_err(|e| SweepError::io(&tmp, e))?;
+    if let Err(e) = f.write_all(text.as_bytes()).and_then(|_| f.sync_data()) {
+        drop(f);
+        let removed = std::fs::remove_file(&tmp).is_ok();
+        let name = path.file_name().map_or_else(
+            || path.display().to_string(),
+            |n| n.to_string_lossy().into_owned(),
+        );
+        return Err(crate::integrity::write_failed(
+            path,
+            e,
+            removed,
+            &format!("{name} was left as it was (the new one was not written) and every run is in the journal"),
+        ));
+    }
     drop(f);
     std::fs::rename(&tmp, path).map_err(|e| SweepError::io(path, e))
 }

@@ -283,7 +283,7 @@ impl BallastedTrack {
             slot_m[2 * m - 1] = m;
             slot_m[2 * m] = m;
         }
-        if n % 2 == 0 {
+        if n.is_multiple_of(2) {
             slot_m[n - 1] = n / 2;
         }
         let lambda: Vec<f64> = slot_m
