@@ -5,7 +5,7 @@ use std::path::Path;
 
 use anyhow::Context;
 use xwind_solver::outcome::{History, Limit, Summary};
-use xwind_solver::{RunStatus, CRITERIA};
+use xwind_solver::{Criterion, RunStatus};
 
 /// Write a history as CSV ([`History::to_csv`]).
 pub fn write_history_csv(path: &Path, h: &History) -> anyhow::Result<()> {
@@ -59,8 +59,8 @@ pub fn print_summary(s: &Summary) {
         "  {:<17} {:>10} {:>18} {:>5} {:>8}  where",
         "criterion", "value", "limit", "unit", "at_s"
     );
-    for key in CRITERIA {
-        let Some(c) = s.criteria.get(key) else {
+    for criterion in Criterion::ALL {
+        let Some(c) = s.criterion(criterion) else {
             continue;
         };
         let value = match (c.min, c.max) {
@@ -74,7 +74,7 @@ pub fn print_summary(s: &Summary) {
         };
         println!(
             "  {:<17} {:>10} {:>18} {:>5} {:>8}  {}{}",
-            key,
+            criterion.key(),
             value,
             limit,
             c.unit,

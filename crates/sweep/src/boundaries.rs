@@ -12,15 +12,17 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::SweepError;
 use crate::grid::GridPoint;
+use xwind_solver::Criterion;
+
 use crate::search::{CriticalSpeed, PointSearch, SearchStatus, SecantVariable};
 use crate::spec::{GridSection, SweepSpec, WindRange};
 
 /// Schema identifier of `boundaries.json`.
 pub const BOUNDARIES_SCHEMA: &str = "xwind.boundaries/1";
-/// The criterion that defines the warning boundary B_W (paper §5).
-pub const WARNING_CRITERION: &str = "unloading";
-/// The criterion that defines the derailment boundary B_D.
-pub const DERAILMENT_CRITERION: &str = "derailment";
+/// Key of the criterion that defines the warning boundary B_W (paper §5, [`Criterion::WARNING`]).
+pub const WARNING_CRITERION: &str = Criterion::WARNING.key();
+/// Key of the criterion that defines the derailment boundary B_D ([`Criterion::DERAILMENT`]).
+pub const DERAILMENT_CRITERION: &str = Criterion::DERAILMENT.key();
 
 /// The three areas at one grid point, as wind intervals `[from, to]` in m/s (`null`: empty or
 /// unknown; see `note`).

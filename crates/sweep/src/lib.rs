@@ -80,7 +80,7 @@ pub use spec::{
 };
 pub use study::{
     Cube, Study, StudyAxes, StudyCriterion, StudyOutcomes, StudyRunStatus, StudyTotals,
-    RANGE_CRITERIA, STUDY_SCHEMA,
+    STUDY_SCHEMA,
 };
 
 /// Version of this program (the workspace version).

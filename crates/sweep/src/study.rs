@@ -17,7 +17,7 @@ use std::path::Path;
 
 use serde::{Deserialize, Serialize};
 use xwind_solver::outcome::{DerailmentMode, Limit};
-use xwind_solver::RunStatus;
+use xwind_solver::{Criterion, RunStatus};
 
 use crate::boundaries::aero_estimate;
 use crate::error::SweepError;
@@ -26,24 +26,9 @@ use crate::spec::SweepSpec;
 
 /// Schema identifier of `study.json`.
 pub const STUDY_SCHEMA: &str = "xwind.study/1";
-/// Criteria reported by their smallest and largest value (`min`, `max`) instead of one `values`
-/// array (SPEC §7: a contact-position band has two sides).
-pub const RANGE_CRITERIA: [&str; 1] = ["contact_position"];
-
 /// An array over the study grid, indexed `[speed index][angle index][wind index]` (the order of
 /// [`StudyAxes`]).
 pub type Cube<T> = Vec<Vec<Vec<T>>>;
-
-/// Unit of a criterion's values and limit (SPEC §4): `-` for ratios, `s`, `m`, `kN`, `mm`.
-pub fn criterion_unit(key: &str) -> &'static str {
-    match key {
-        "lv_time" => "s",
-        "lv_distance" => "m",
-        "prudhomme" => "kN",
-        "wheel_rise" | "contact_position" => "mm",
-        _ => "-",
-    }
-}
 
 /// The three axes of a study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -90,19 +75,19 @@ pub struct StudyOutcomes {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct StudyCriterion {
-    /// Unit of the values and the limit ([`criterion_unit`]).
+    /// Unit of the values and the limit ([`Criterion::unit`]).
     pub unit: String,
     /// The limit, a number or `[min, max]` (`contact_position`); `null` for `derailment`, or if
     /// the runs reported none or different ones.
     pub limit: Option<Limit>,
     /// The criterion's extreme value of each run (`null`: diverged or not evaluable). Absent for
-    /// [`RANGE_CRITERIA`].
+    /// band criteria ([`Criterion::is_band`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub values: Option<Cube<Option<f64>>>,
-    /// Smallest value of each run, for [`RANGE_CRITERIA`] only.
+    /// Smallest value of each run, for band criteria ([`Criterion::is_band`]) only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min: Option<Cube<Option<f64>>>,
-    /// Largest value of each run, for [`RANGE_CRITERIA`] only.
+    /// Largest value of each run, for band criteria ([`Criterion::is_band`]) only.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max: Option<Cube<Option<f64>>>,
     /// Whether the limit was exceeded during the run (`null`: diverged or not evaluated).
@@ -237,7 +222,9 @@ impl Study {
         let mut results = BTreeMap::new();
         for key in &spec.criteria {
             let k = key.as_str();
-            let range = RANGE_CRITERIA.contains(&k);
+            let criterion = Criterion::from_key(k);
+            // A band (contact position) is reported by its smallest and largest value (SPEC §7).
+            let range = criterion.is_some_and(Criterion::is_band);
             let field = |f: fn(&CriterionObs) -> Option<f64>| -> Cube<Option<f64>> {
                 cube(&|r| r.criterion(k).and_then(f))
             };
@@ -245,7 +232,7 @@ impl Study {
             results.insert(
                 key.clone(),
                 StudyCriterion {
-                    unit: criterion_unit(k).to_string(),
+                    unit: criterion.map_or("-", Criterion::unit).to_string(),
                     limit,
                     values: (!range).then(|| field(|c| c.value)),
                     min: range.then(|| field(|c| c.min)),
@@ -295,7 +282,7 @@ impl Study {
     }
 
     /// The value of criterion `key` at `[speed_index][angle_index][wind_index]` (`None`: not
-    /// reported, diverged, not evaluable, or a [`RANGE_CRITERIA`] key; see [`StudyCriterion`]).
+    /// reported, diverged, not evaluable, or a band criteria ([`Criterion::is_band`]) key; see [`StudyCriterion`]).
     pub fn value(
         &self,
         key: &str,
@@ -325,14 +312,5 @@ mod tests {
         assert_eq!(common_limit([None, a, a].into_iter()), a);
         assert_eq!(common_limit([None, None].into_iter()), None);
         assert_eq!(common_limit([a, Some(Limit::Upper(0.9))].into_iter()), None);
-    }
-
-    #[test]
-    fn units_follow_the_spec_table() {
-        assert_eq!(criterion_unit("unloading"), "-");
-        assert_eq!(criterion_unit("wheel_rise"), "mm");
-        assert_eq!(criterion_unit("prudhomme"), "kN");
-        assert_eq!(criterion_unit("lv_time"), "s");
-        assert_eq!(criterion_unit("lv_distance"), "m");
     }
 }

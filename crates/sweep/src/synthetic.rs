@@ -16,8 +16,9 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
+use xwind_solver::criteria::LMA_WHEEL_RISE_M;
 use xwind_solver::outcome::{DerailmentMode, Limit};
-use xwind_solver::{InputError, RunStatus, StopWhen, CRITERIA};
+use xwind_solver::{Criterion, InputError, RunStatus, StopWhen, CRITERIA};
 
 use crate::grid::GridPoint;
 use crate::search::record::{CriterionObs, RunRecord};
@@ -78,20 +79,27 @@ impl SyntheticPhysics {
         (x, y)
     }
 
+    /// The upper limit of each synthetic criterion in its unit (`None` for the band
+    /// `contact_position` and for `derailment`). Synthetic values near the default model's.
+    fn upper(c: Criterion) -> Option<f64> {
+        Some(match c {
+            Criterion::Unloading | Criterion::Overturning | Criterion::Nadal => 0.8,
+            Criterion::AxleSum => 1.5,
+            Criterion::BogieSide => 0.6,
+            Criterion::Prudhomme => 57.0,
+            Criterion::LvTime => 0.05,
+            Criterion::LvDistance => 1.5,
+            Criterion::WheelRise => LMA_WHEEL_RISE_M * 1e3,
+            Criterion::ContactPosition | Criterion::Derailment => return None,
+        })
+    }
+
     /// The limit of each synthetic criterion in its unit (`None` for `derailment`).
     pub fn limit(key: &str) -> Option<Limit> {
-        let upper = match key {
-            "unloading" | "overturning" | "nadal" => 0.8,
-            "axle_sum" => 1.5,
-            "bogie_side" => 0.6,
-            "prudhomme" => 57.0,
-            "lv_time" => 0.05,
-            "lv_distance" => 1.5,
-            "wheel_rise" => 28.272,
-            "contact_position" => return Some(Limit::Band(CONTACT_BAND_MM)),
-            _ => return None,
-        };
-        Some(Limit::Upper(upper))
+        match Criterion::from_key(key)? {
+            Criterion::ContactPosition => Some(Limit::Band(CONTACT_BAND_MM)),
+            c => SyntheticPhysics::upper(c).map(Limit::Upper),
+        }
     }
 
     /// The criterion values and margins at (V_T, α_w, U): key → (value, margin). The value of
@@ -118,33 +126,36 @@ impl SyntheticPhysics {
         let contact_mm = 4.0 + 30.0 * y + 10.0 * (x - 0.9).max(0.0);
         let derailed = x > self.derail_at;
         let mut m = BTreeMap::new();
-        let mut put = |k: &'static str, value: f64, mg: f64| {
-            m.insert(k, (value, mg));
+        let mut put = |c: Criterion, value: f64, mg: f64| {
+            m.insert(c.key(), (value, mg));
         };
-        put("unloading", unloading, margin(unloading, 0.8) + ripple);
+        let margin_of = |c: Criterion, value: f64| {
+            margin(value, SyntheticPhysics::upper(c).expect("an upper limit"))
+        };
+        for (c, value) in [
+            (Criterion::Unloading, unloading),
+            (Criterion::Overturning, overturning),
+            (Criterion::Nadal, nadal),
+            (Criterion::AxleSum, axle_sum),
+            (Criterion::BogieSide, bogie_side),
+            (Criterion::Prudhomme, prudhomme_kn),
+        ] {
+            put(c, value, margin_of(c, value) + ripple);
+        }
+        for (c, value) in [
+            (Criterion::LvTime, lv_time_s),
+            (Criterion::LvDistance, lv_distance_m),
+            (Criterion::WheelRise, wheel_rise_mm),
+        ] {
+            put(c, value, margin_of(c, value));
+        }
         put(
-            "overturning",
-            overturning,
-            margin(overturning, 0.8) + ripple,
-        );
-        put("nadal", nadal, margin(nadal, 0.8) + ripple);
-        put("axle_sum", axle_sum, margin(axle_sum, 1.5) + ripple);
-        put("bogie_side", bogie_side, margin(bogie_side, 0.6) + ripple);
-        put(
-            "prudhomme",
-            prudhomme_kn,
-            margin(prudhomme_kn, 57.0) + ripple,
-        );
-        put("lv_time", lv_time_s, margin(lv_time_s, 0.05));
-        put("lv_distance", lv_distance_m, margin(lv_distance_m, 1.5));
-        put("wheel_rise", wheel_rise_mm, margin(wheel_rise_mm, 28.272));
-        put(
-            "contact_position",
+            Criterion::ContactPosition,
             -contact_mm,
             margin(contact_mm, -CONTACT_BAND_MM[0]) + ripple,
         );
         put(
-            "derailment",
+            Criterion::Derailment,
             f64::from(u8::from(derailed)),
             if derailed { 1.0 } else { -1.0 },
         );
@@ -157,10 +168,10 @@ impl SyntheticPhysics {
         let mut derailed = false;
         for (k, (value, mg)) in self.criteria(v_kmh, alpha_deg, u) {
             let exceeded = mg > 0.0;
-            if k == "derailment" {
+            if k == Criterion::Derailment.key() {
                 derailed = exceeded;
             }
-            let (value, min, max) = if k == "contact_position" {
+            let (value, min, max) = if k == Criterion::ContactPosition.key() {
                 (None, Some(value), Some(-CONTACT_MAX_RATIO * value))
             } else {
                 (Some(value), None, None)

@@ -267,4 +267,20 @@ mod tests {
         }
         assert_eq!(Criterion::from_key("unknown"), None);
     }
+
+    #[test]
+    fn units_and_kinds_follow_the_spec_table() {
+        // SPEC §4: ratios dimensionless, durations in s and m, Prud'homme in kN, geometry in mm.
+        let unit = |c: Criterion| c.unit();
+        assert_eq!(unit(Criterion::Unloading), "-");
+        assert_eq!(unit(Criterion::WheelRise), "mm");
+        assert_eq!(unit(Criterion::ContactPosition), "mm");
+        assert_eq!(unit(Criterion::Prudhomme), "kN");
+        assert_eq!(unit(Criterion::LvTime), "s");
+        assert_eq!(unit(Criterion::LvDistance), "m");
+        let bands: Vec<_> = Criterion::ALL.into_iter().filter(|c| c.is_band()).collect();
+        assert_eq!(bands, [Criterion::ContactPosition]);
+        assert_eq!(Criterion::Derailment.kind(), CriterionKind::YesNo);
+        assert_eq!(Criterion::WARNING, Criterion::Unloading);
+    }
 }

@@ -8,7 +8,7 @@ use super::types::{round_wind, SearchStatus, StepMethod};
 use super::PointSearch;
 
 /// Key of the dynamic derailment outcome.
-const DERAILMENT: &str = "derailment";
+const DERAILMENT: &str = xwind_solver::Criterion::Derailment.key();
 
 /// Margin assumed at zero wind (only to shape the interpolation; never reported).
 const ZERO_WIND_MARGIN: f64 = -1.0;

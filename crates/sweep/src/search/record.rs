@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 use xwind_solver::outcome::Limit;
-use xwind_solver::{Outcome, RunStatus, StopWhen};
+use xwind_solver::{Criterion, Outcome, RunStatus, StopWhen};
 
 /// One criterion as seen by one run.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
@@ -83,17 +83,19 @@ impl RunRecord {
                 },
             );
         }
-        criteria.entry("derailment".to_string()).or_insert_with(|| {
-            let derailed = matches!(status, RunStatus::Derailed { .. });
-            CriterionObs {
-                exceeded: derailed,
-                margin: Some(if derailed { 1.0 } else { -1.0 }),
-                value: None,
-                min: None,
-                max: None,
-                limit: None,
-            }
-        });
+        criteria
+            .entry(Criterion::Derailment.key().to_string())
+            .or_insert_with(|| {
+                let derailed = matches!(status, RunStatus::Derailed { .. });
+                CriterionObs {
+                    exceeded: derailed,
+                    margin: Some(if derailed { 1.0 } else { -1.0 }),
+                    value: None,
+                    min: None,
+                    max: None,
+                    limit: None,
+                }
+            });
         let mut record = RunRecord {
             outcome: status,
             criteria,
@@ -112,7 +114,7 @@ impl RunRecord {
         let exceeded = xwind_solver::CriteriaSet::of(
             self.criteria
                 .iter()
-                .filter(|(k, c)| c.exceeded && k.as_str() != "derailment")
+                .filter(|(k, c)| c.exceeded && k.as_str() != Criterion::Derailment.key())
                 .map(|(k, _)| k.as_str()),
         )
         .unwrap_or_default();
