@@ -10,9 +10,9 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
-use xwind_solver::criteria::LMA_WHEEL_RISE_M;
 use xwind_solver::outcome::Limit;
 use xwind_solver::Criterion;
+use xwind_solver::LMA_WHEEL_RISE_M;
 use xwind_sweep::{Study, StudyRunStatus};
 
 use crate::caption::{caption_height, draw_caption, draw_title, Provenance};

@@ -4,31 +4,55 @@
 //! (2014), "Study on the safety of operating high-speed railway vehicles subjected to crosswinds",
 //! J. Zhejiang Univ-Sci A 15(9):694–710 (equation numbers below are that paper's).
 //!
-//! No file or terminal I/O happens here. The main call is [`simulate`].
+//! No file or terminal I/O happens here. The main call is [`simulate`]: a validated [`Model`]
+//! (the parameters, [`model`]), a [`Scenario`] and [`Options`] in, an [`Outcome`] out (its
+//! [`Summary`]: every [`Criterion`] judged, the derailment, the peaks; optionally a
+//! [`outcome::History`] whose channels [`channels`] declares). Sweeps continue runs from a
+//! [`Prelude`] and stop them early ([`StopWhen`]).
+//!
+//! The API is what this page lists. The modules marked internal (hidden from these docs: the
+//! vehicle, track, contact, aerodynamics, integrator, the coupled system and the criteria's
+//! monitors) are reachable only so that the solver's own integration tests can check the physics
+//! piece by piece; other crates use the names re-exported here, which a test checks
+//! (`tests/api_surface.rs`).
 
-pub mod error;
-pub mod integrator;
+mod error;
 pub mod model;
-pub mod scenario;
+mod scenario;
 
-pub use error::InputError;
-pub use model::{Model, ModelFile, TrackKind};
-pub use scenario::{Options, Scenario};
-pub mod outcome;
-pub use outcome::{CriterionResult, Outcome, RunStatus, Summary, CRITERIA};
-pub mod aero;
 pub mod channels;
+pub mod outcome;
+
+#[doc(hidden)]
+pub mod aero;
+#[doc(hidden)]
 pub mod contact;
+#[doc(hidden)]
 pub mod criteria;
+#[doc(hidden)]
 pub mod equilibrium;
+#[doc(hidden)]
+pub mod integrator;
+#[doc(hidden)]
 pub mod profiles;
 mod roots;
-pub mod simulate;
+mod simulate;
+#[doc(hidden)]
 pub mod system;
+#[doc(hidden)]
 pub mod track;
+#[doc(hidden)]
 pub mod vehicle;
+
 pub use aero::SteadyOverturning;
-pub use criteria::{CriteriaSet, Criterion, CriterionKind, StopWhen};
+pub use criteria::{
+    CriteriaSet, Criterion, CriterionKind, LimitSource, StopWhen, CRITERIA, LMA_CONTACT_BAND_M,
+    LMA_WHEEL_RISE_M,
+};
+pub use error::InputError;
+pub use model::{Model, ModelFile, TrackKind};
+pub use outcome::{CriterionResult, DerailmentMode, History, Limit, Outcome, RunStatus, Summary};
+pub use scenario::{Options, Scenario};
 pub use simulate::{
     preflight, simulate, simulate_from, simulate_from_until, simulate_until, Prelude,
 };

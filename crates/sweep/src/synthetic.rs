@@ -16,8 +16,8 @@ use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
-use xwind_solver::criteria::LMA_WHEEL_RISE_M;
 use xwind_solver::outcome::{DerailmentMode, Limit};
+use xwind_solver::LMA_WHEEL_RISE_M;
 use xwind_solver::{Criterion, InputError, RunStatus, StopWhen, CRITERIA};
 
 use crate::grid::GridPoint;

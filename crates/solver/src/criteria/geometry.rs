@@ -166,7 +166,7 @@ mod tests {
 
     #[test]
     fn wheel_rise_in_millimetres() {
-        let mut m = WheelRise::new(28.272e-3, None);
+        let mut m = WheelRise::new(crate::LMA_WHEEL_RISE_M, None);
         let mut w = uniform(60e3);
         w[0][0].rise = 30e-3;
         m.observe(&Sample { t: 0.7, wheels: &w });

@@ -32,7 +32,8 @@ pub struct CriteriaLimits {
     pub unloading: f64,
     /// (8) Overturning coefficient limit.
     pub overturning: f64,
-    /// (9) Wheel rise limit, mm (LMA: 28.272; `null`: the wheel's flange height).
+    /// (9) Wheel rise limit, mm (`null`: the paper's LMA value [`crate::criteria::LMA_WHEEL_RISE_M`]
+    /// for the LMA wheel, else the wheel's flange height).
     pub wheel_rise_mm: Option<f64>,
     /// (10) Contact-position limits on the wheel `[min, max]`, mm from the rolling circle, negative
     /// toward the flange (LMA: [−38.875, 57.0]; `null`: steepest flank and end of tread).
