@@ -64,8 +64,9 @@ const fn style(
     }
 }
 
-/// The table, in the paper's order (§3), then `derailment` (the order of [`Criterion::ALL`]).
-pub const CRITERION_STYLES: [CriterionStyle; 11] = [
+/// The table, in the paper's order (§3), then `derailment` (the order of [`Criterion::ALL`]). A
+/// criterion without an entry is drawn in grey ([`style_or_default`]).
+pub const CRITERION_STYLES: &[CriterionStyle] = &[
     style(
         Criterion::Nadal,
         RGBColor(0x33, 0x22, 0x88),
@@ -233,7 +234,7 @@ mod tests {
 
     #[test]
     fn every_criterion_has_a_style_and_they_are_distinct() {
-        for (c, s) in Criterion::ALL.iter().zip(&CRITERION_STYLES) {
+        for (c, s) in Criterion::ALL.iter().zip(CRITERION_STYLES) {
             assert_eq!(s.key, c.key(), "the table is in the catalogue's order");
         }
         for (i, a) in CRITERION_STYLES.iter().enumerate() {

@@ -190,8 +190,8 @@ impl std::fmt::Display for Criterion {
 }
 
 /// The keys of [`Criterion::ALL`], in that order.
-pub const CRITERIA: [&str; 11] = {
-    let mut keys = [""; 11];
+pub const CRITERIA: [&str; Criterion::ALL.len()] = {
+    let mut keys = [""; Criterion::ALL.len()];
     let mut i = 0;
     while i < keys.len() {
         keys[i] = Criterion::ALL[i].key();
