@@ -28,6 +28,7 @@
 //!   every listed wind, no search; the same executor, journal and resume write `study.json`
 //!   ([`Study`], criteria values over `[speed][angle][wind]`) instead of `boundaries.json`.
 //! - [`Comparison`]: criteria ranked by conservativeness (`xwind compare`).
+//! - [`findings`]: the paper's findings F1–F10 judged from these results (`xwind reproduce`).
 //!
 //! The library prints nothing and never reaches into solver internals. It uses the solver's
 //! `lib.rs` exports and its `outcome` types, these and no others:
@@ -41,6 +42,7 @@ pub mod boundaries;
 pub mod compare;
 pub mod error;
 pub mod executor;
+pub mod findings;
 pub mod grid;
 pub mod hash;
 pub mod integrity;
