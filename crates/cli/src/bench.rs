@@ -10,7 +10,7 @@ use serde_json::json;
 use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
 
 use crate::args::BenchArgs;
-use crate::BadInput;
+use crate::error::BadInput;
 
 /// Wind of the near-boundary case, m/s (B_D = 36.0 m/s at 300 km/h, 90°: `results/paper/fig12a`).
 const NEAR_B_D_WIND_MS: f64 = 35.0;

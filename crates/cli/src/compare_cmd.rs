@@ -5,7 +5,7 @@ use anyhow::Context;
 use xwind_sweep::{Boundaries, Comparison};
 
 use crate::args::CompareArgs;
-use crate::BadInput;
+use crate::error::BadInput;
 
 /// Run `xwind compare`.
 pub fn run(a: CompareArgs) -> anyhow::Result<()> {

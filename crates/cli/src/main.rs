@@ -6,6 +6,7 @@
 mod args;
 mod bench;
 mod compare_cmd;
+mod error;
 mod model_io;
 mod output;
 mod plot_cmd;
@@ -18,17 +19,7 @@ use std::process::ExitCode;
 
 use clap::Parser;
 
-/// An error that is the user's input: exit code 2.
-#[derive(Debug)]
-pub struct BadInput(pub String);
-
-impl std::fmt::Display for BadInput {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        f.write_str(&self.0)
-    }
-}
-
-impl std::error::Error for BadInput {}
+use crate::error::BadInput;
 
 fn main() -> ExitCode {
     let cli = match args::Cli::try_parse() {

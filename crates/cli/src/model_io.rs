@@ -7,7 +7,7 @@ use anyhow::Context;
 use xwind_solver::Model;
 
 use crate::args::ModelShowArgs;
-use crate::BadInput;
+use crate::error::BadInput;
 
 /// Read a two-column profile file (mm; `#` comments and a header line allowed).
 fn read_profile_points(path: &Path) -> Result<Vec<[f64; 2]>, String> {

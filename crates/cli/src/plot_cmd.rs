@@ -6,7 +6,7 @@ use xwind_plot::PlotError;
 use xwind_sweep::Comparison;
 
 use crate::args::PlotArgs;
-use crate::BadInput;
+use crate::error::BadInput;
 
 fn plot_error(dir: &Path, e: PlotError) -> anyhow::Error {
     match e {

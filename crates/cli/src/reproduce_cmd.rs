@@ -14,6 +14,7 @@ use xwind_sweep::findings::{
 use xwind_sweep::{Comparison, SweepFile, SweepOutput, SweepSpec};
 
 use crate::args::ReproduceArgs;
+use crate::error::BadInput;
 use crate::output::{write_history_csv, write_json};
 
 /// The paper's sweep files, embedded (the same as `sweeps/*.json`).
@@ -85,7 +86,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
             history_interval_s: Some(1e-3),
             ..Options::default()
         };
-        let o = simulate(&model, &sc, &opt).map_err(|e| crate::BadInput(e.to_string()))?;
+        let o = simulate(&model, &sc, &opt).map_err(|e| BadInput(e.to_string()))?;
         let d = hist_dir.join(format!("u{u}"));
         std::fs::create_dir_all(&d)?;
         if let Some(h) = &o.history {

@@ -5,7 +5,7 @@ use std::path::Path;
 
 use xwind_sweep::{ResultsLock, SweepError};
 
-use crate::BadInput;
+use crate::error::BadInput;
 
 /// Threads per available CPU allowed for `--jobs`: more only adds threads that wait.
 pub const JOBS_PER_CPU: usize = 4;

@@ -4,9 +4,9 @@ use anyhow::Context;
 use xwind_solver::{simulate, Options, Scenario};
 
 use crate::args::SimulateArgs;
+use crate::error::BadInput;
 use crate::model_io::load_model;
 use crate::output::{print_summary, write_history_csv, write_json};
-use crate::BadInput;
 
 /// Run one simulation and report.
 pub fn run(a: SimulateArgs) -> anyhow::Result<()> {

@@ -13,8 +13,8 @@ use xwind_sweep::{
 };
 
 use crate::args::SweepArgs;
+use crate::error::BadInput;
 use crate::model_io::load_model;
-use crate::BadInput;
 
 /// Read a sweep file and resolve its model (a model file is read relative to the sweep file).
 pub fn load_spec(path: &Path) -> anyhow::Result<SweepSpec> {
