@@ -3,6 +3,7 @@
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
+use xwind_solver::{Options, Scenario};
 
 /// xwind — crosswind safety boundaries of high-speed railway vehicles (Xiao et al. 2014 model).
 #[derive(Debug, Parser)]
@@ -117,13 +118,13 @@ impl From<TrackArg> for xwind_solver::TrackKind {
 #[derive(Debug, Args)]
 pub struct SimulateArgs {
     /// Vehicle speed V_T, km/h.
-    #[arg(long, default_value_t = 300.0)]
+    #[arg(long, default_value_t = Scenario::DEFAULT_VEHICLE_SPEED_KMH)]
     pub speed_kmh: f64,
     /// Mean wind speed U, m/s.
-    #[arg(long, default_value_t = 20.0)]
+    #[arg(long, default_value_t = Scenario::DEFAULT_WIND_SPEED_MS)]
     pub wind_ms: f64,
     /// Wind attack angle α_w, degrees (90 = from the left; 270 = from the right).
-    #[arg(long, default_value_t = 90.0)]
+    #[arg(long, default_value_t = Scenario::DEFAULT_ATTACK_ANGLE_DEG)]
     pub angle_deg: f64,
     /// Track model (default: the model file's, ballasted for the built-in model).
     #[arg(long, value_enum)]
@@ -132,13 +133,13 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub model: Option<PathBuf>,
     /// Simulated time after the wind entry, s.
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = Scenario::DEFAULT_DURATION_S)]
     pub duration_s: f64,
     /// Time at which the car body enters the wind, s.
-    #[arg(long, default_value_t = 0.2)]
+    #[arg(long, default_value_t = Scenario::DEFAULT_WIND_ENTRY_S)]
     pub wind_entry_s: f64,
     /// Time step, s.
-    #[arg(long, default_value_t = 1e-4)]
+    #[arg(long, default_value_t = Options::DEFAULT_DT_S)]
     pub dt_s: f64,
     /// Write history.csv and summary.json into this directory.
     #[arg(long)]
@@ -150,7 +151,7 @@ pub struct SimulateArgs {
     #[arg(long)]
     pub keep_running: bool,
     /// History sampling interval with --out, s.
-    #[arg(long, default_value_t = 1e-3)]
+    #[arg(long, default_value_t = Options::DEFAULT_HISTORY_INTERVAL_S)]
     pub history_interval_s: f64,
 }
 
@@ -173,7 +174,7 @@ pub struct ModelShowArgs {
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// Simulated time after the wind entry per run, s (default: the full 3 s scenario).
-    #[arg(long, default_value_t = 3.0)]
+    #[arg(long, default_value_t = Scenario::DEFAULT_DURATION_S)]
     pub duration_s: f64,
     /// Leave out the sweep part (sweeps/quick.json).
     #[arg(long)]

@@ -105,7 +105,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         sweep()?
     };
     let v = json!({
-        "scenario": { "vehicle_speed_kmh": 300.0, "wind_speed_ms": wind, "attack_angle_deg": 90.0, "duration_s": a.duration_s, "dt_s": 1e-4 },
+        "scenario": { "vehicle_speed_kmh": Scenario::DEFAULT_VEHICLE_SPEED_KMH, "wind_speed_ms": wind, "attack_angle_deg": Scenario::DEFAULT_ATTACK_ANGLE_DEG, "duration_s": a.duration_s, "dt_s": Options::DEFAULT_DT_S },
         "ballasted": ballasted,
         "rigid": rigid,
         "ballasted_near_b_d": near,

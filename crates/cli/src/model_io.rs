@@ -109,7 +109,7 @@ pub fn load_model(path: Option<&Path>) -> anyhow::Result<Model> {
 /// can integrate is refused.
 pub fn check_model(model: &Model, path: Option<&Path>) -> Result<(), BadInput> {
     let options = xwind_solver::Options {
-        dt_s: 1e-7,
+        dt_s: xwind_solver::Options::DT_RANGE_S.0,
         ..xwind_solver::Options::default()
     };
     xwind_solver::preflight(model, &xwind_solver::Scenario::default(), &options)

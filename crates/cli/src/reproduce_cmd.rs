@@ -79,11 +79,10 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
             vehicle_speed_kmh: SECTION_41_SPEED_KMH,
             wind_speed_ms: u,
             attack_angle_deg: SECTION_41_ANGLE_DEG,
-            wind_entry_s: 0.2,
-            duration_s: 3.0,
+            ..Scenario::default()
         };
         let opt = Options {
-            history_interval_s: Some(1e-3),
+            history_interval_s: Some(Options::DEFAULT_HISTORY_INTERVAL_S),
             ..Options::default()
         };
         let o = simulate(&model, &sc, &opt).map_err(|e| BadInput(e.to_string()))?;

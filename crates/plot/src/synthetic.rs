@@ -31,8 +31,8 @@ pub fn run(vehicle_speed_kmh: f64, wind_speed_ms: f64, attack_angle_deg: f64) ->
         vehicle_speed_kmh,
         wind_speed_ms,
         attack_angle_deg,
-        wind_entry_s: 0.2,
-        duration_s: 3.0,
+        wind_entry_s: Scenario::DEFAULT_WIND_ENTRY_S,
+        duration_s: Scenario::DEFAULT_DURATION_S,
     };
     let v = vehicle_speed_kmh / 3.6;
     let a = attack_angle_deg.to_radians();

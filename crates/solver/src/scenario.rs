@@ -24,16 +24,38 @@ pub struct Scenario {
 impl Default for Scenario {
     fn default() -> Self {
         Scenario {
-            vehicle_speed_kmh: 300.0,
-            wind_speed_ms: 20.0,
-            attack_angle_deg: 90.0,
-            wind_entry_s: 0.2,
-            duration_s: 3.0,
+            vehicle_speed_kmh: Scenario::DEFAULT_VEHICLE_SPEED_KMH,
+            wind_speed_ms: Scenario::DEFAULT_WIND_SPEED_MS,
+            attack_angle_deg: Scenario::DEFAULT_ATTACK_ANGLE_DEG,
+            wind_entry_s: Scenario::DEFAULT_WIND_ENTRY_S,
+            duration_s: Scenario::DEFAULT_DURATION_S,
         }
     }
 }
 
 impl Scenario {
+    /// Default vehicle speed V_T, km/h.
+    pub const DEFAULT_VEHICLE_SPEED_KMH: f64 = 300.0;
+    /// Default mean wind speed U, m/s.
+    pub const DEFAULT_WIND_SPEED_MS: f64 = 20.0;
+    /// Default attack angle α_w, degrees (perpendicular from the left).
+    pub const DEFAULT_ATTACK_ANGLE_DEG: f64 = 90.0;
+    /// Default time of the wind entry, s.
+    pub const DEFAULT_WIND_ENTRY_S: f64 = 0.2;
+    /// Default simulated time after the wind entry, s.
+    pub const DEFAULT_DURATION_S: f64 = 3.0;
+
+    /// Allowed vehicle speeds, km/h (`[min, max]`, inclusive; as all the ranges below).
+    pub const VEHICLE_SPEED_RANGE_KMH: (f64, f64) = (10.0, 600.0);
+    /// Allowed wind speeds, m/s.
+    pub const WIND_SPEED_RANGE_MS: (f64, f64) = (0.0, 100.0);
+    /// Allowed attack angles, degrees.
+    pub const ATTACK_ANGLE_RANGE_DEG: (f64, f64) = (0.0, 360.0);
+    /// Allowed wind-entry times, s.
+    pub const WIND_ENTRY_RANGE_S: (f64, f64) = (0.0, 10.0);
+    /// Allowed durations, s.
+    pub const DURATION_RANGE_S: (f64, f64) = (0.001, 600.0);
+
     /// Vehicle speed in m/s.
     pub fn speed_ms(&self) -> f64 {
         self.vehicle_speed_kmh / 3.6
@@ -47,11 +69,31 @@ impl Scenario {
     /// Validate, naming the key and the allowed range.
     pub fn validate(&self) -> Result<(), InputError> {
         let mut c = Checker::new();
-        c.range("vehicle_speed_kmh", self.vehicle_speed_kmh, 10.0, 600.0);
-        c.range("wind_speed_ms", self.wind_speed_ms, 0.0, 100.0);
-        c.range("attack_angle_deg", self.attack_angle_deg, 0.0, 360.0);
-        c.range("wind_entry_s", self.wind_entry_s, 0.0, 10.0);
-        c.range("duration_s", self.duration_s, 0.001, 600.0);
+        for (key, value, (lo, hi)) in [
+            (
+                "vehicle_speed_kmh",
+                self.vehicle_speed_kmh,
+                Scenario::VEHICLE_SPEED_RANGE_KMH,
+            ),
+            (
+                "wind_speed_ms",
+                self.wind_speed_ms,
+                Scenario::WIND_SPEED_RANGE_MS,
+            ),
+            (
+                "attack_angle_deg",
+                self.attack_angle_deg,
+                Scenario::ATTACK_ANGLE_RANGE_DEG,
+            ),
+            (
+                "wind_entry_s",
+                self.wind_entry_s,
+                Scenario::WIND_ENTRY_RANGE_S,
+            ),
+            ("duration_s", self.duration_s, Scenario::DURATION_RANGE_S),
+        ] {
+            c.range(key, value, lo, hi);
+        }
         c.finish()
     }
 }
@@ -74,13 +116,13 @@ pub struct Options {
 }
 
 fn default_scan_every() -> u32 {
-    8
+    Options::DEFAULT_CONTACT_SCAN_EVERY
 }
 
 impl Default for Options {
     fn default() -> Self {
         Options {
-            dt_s: 1e-4,
+            dt_s: Options::DEFAULT_DT_S,
             history_interval_s: None,
             stop_at_derailment: true,
             contact_scan_every: default_scan_every(),
@@ -89,18 +131,36 @@ impl Default for Options {
 }
 
 impl Options {
+    /// Default time step, s.
+    pub const DEFAULT_DT_S: f64 = 1e-4;
+    /// History interval when a history is asked for without one (`xwind simulate --out`,
+    /// `xwind reproduce`), s.
+    pub const DEFAULT_HISTORY_INTERVAL_S: f64 = 1e-3;
+    /// Default steps between full contact scans.
+    pub const DEFAULT_CONTACT_SCAN_EVERY: u32 = 8;
+
+    /// Allowed time steps, s (`[min, max]`, inclusive; as all the ranges below).
+    pub const DT_RANGE_S: (f64, f64) = (1e-7, 1e-2);
+    /// Allowed history intervals, s.
+    pub const HISTORY_INTERVAL_RANGE_S: (f64, f64) = (1e-6, 1.0);
+    /// Allowed steps between full contact scans.
+    pub const CONTACT_SCAN_EVERY_RANGE: (u32, u32) = (1, 50);
+
     /// Validate the value ranges (the stability limit is checked against the model in
     /// [`crate::simulate`]).
     pub fn validate(&self) -> Result<(), InputError> {
         let mut c = Checker::new();
-        c.range("dt_s", self.dt_s, 1e-7, 1e-2);
+        let (lo, hi) = Options::DT_RANGE_S;
+        c.range("dt_s", self.dt_s, lo, hi);
         if let Some(h) = self.history_interval_s {
-            c.range("history_interval_s", h, 1e-6, 1.0);
+            let (lo, hi) = Options::HISTORY_INTERVAL_RANGE_S;
+            c.range("history_interval_s", h, lo, hi);
         }
-        if !(1..=50).contains(&self.contact_scan_every) {
+        let (lo, hi) = Options::CONTACT_SCAN_EVERY_RANGE;
+        if !(lo..=hi).contains(&self.contact_scan_every) {
             c.fail(
                 "contact_scan_every",
-                format!("must be in 1..=50, got {}", self.contact_scan_every),
+                format!("must be in {lo}..={hi}, got {}", self.contact_scan_every),
             );
         }
         c.finish()

@@ -26,7 +26,7 @@ use std::collections::BTreeMap;
 use serde::de::{self, Deserializer};
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
-use xwind_solver::{Model, Scenario, TrackKind, CRITERIA};
+use xwind_solver::{Model, Options, Scenario, TrackKind, CRITERIA};
 
 use crate::error::SpecError;
 use crate::grid::{grid_points, GridPoint};
@@ -41,11 +41,11 @@ pub const BUILTIN_VEHICLE: &str = "crh380a";
 pub const BUILTIN_AERO: &str = "ice2-estimate";
 
 /// Allowed vehicle speeds, km/h (the solver's scenario range).
-pub const SPEED_RANGE_KMH: (f64, f64) = (10.0, 600.0);
+pub const SPEED_RANGE_KMH: (f64, f64) = Scenario::VEHICLE_SPEED_RANGE_KMH;
 /// Allowed attack angles, degrees.
-pub const ANGLE_RANGE_DEG: (f64, f64) = (0.0, 360.0);
+pub const ANGLE_RANGE_DEG: (f64, f64) = Scenario::ATTACK_ANGLE_RANGE_DEG;
 /// Allowed wind speeds, m/s.
-pub const WIND_RANGE_MS: (f64, f64) = (0.0, 100.0);
+pub const WIND_RANGE_MS: (f64, f64) = Scenario::WIND_SPEED_RANGE_MS;
 
 /// Which model to run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
@@ -90,13 +90,13 @@ pub struct SimulationSection {
 }
 
 fn default_duration() -> f64 {
-    3.0
+    Scenario::DEFAULT_DURATION_S
 }
 fn default_dt() -> f64 {
-    1e-4
+    Options::DEFAULT_DT_S
 }
 fn default_entry() -> f64 {
-    0.2
+    Scenario::DEFAULT_WIND_ENTRY_S
 }
 fn default_min() -> f64 {
     0.0
@@ -546,12 +546,17 @@ impl SweepSpec {
     pub fn from_file(file: SweepFile, base_model: Option<Model>) -> Result<SweepSpec, SpecError> {
         check_name(&file.name)?;
         let sim = &file.simulation;
-        check_range("simulation.duration_s", sim.duration_s, (0.001, 600.0), "s")?;
-        check_range("simulation.dt_s", sim.dt_s, (1e-7, 1e-2), "s")?;
+        check_range(
+            "simulation.duration_s",
+            sim.duration_s,
+            Scenario::DURATION_RANGE_S,
+            "s",
+        )?;
+        check_range("simulation.dt_s", sim.dt_s, Options::DT_RANGE_S, "s")?;
         check_range(
             "simulation.wind_entry_s",
             sim.wind_entry_s,
-            (0.0, 10.0),
+            Scenario::WIND_ENTRY_RANGE_S,
             "s",
         )?;
         check_axis(
