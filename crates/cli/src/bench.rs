@@ -10,7 +10,7 @@ use serde_json::json;
 use xwind_solver::{simulate, Model, Options, Scenario, TrackKind};
 
 use crate::args::BenchArgs;
-use crate::BadInput;
+use crate::error::BadInput;
 
 /// Wind of the near-boundary case, m/s (B_D = 36.0 m/s at 300 km/h, 90°: `results/paper/fig12a`).
 const NEAR_B_D_WIND_MS: f64 = 35.0;
@@ -105,7 +105,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         sweep()?
     };
     let v = json!({
-        "scenario": { "vehicle_speed_kmh": 300.0, "wind_speed_ms": wind, "attack_angle_deg": 90.0, "duration_s": a.duration_s, "dt_s": 1e-4 },
+        "scenario": { "vehicle_speed_kmh": Scenario::DEFAULT_VEHICLE_SPEED_KMH, "wind_speed_ms": wind, "attack_angle_deg": Scenario::DEFAULT_ATTACK_ANGLE_DEG, "duration_s": a.duration_s, "dt_s": Options::DEFAULT_DT_S },
         "ballasted": ballasted,
         "rigid": rigid,
         "ballasted_near_b_d": near,
