@@ -162,7 +162,7 @@ pub fn wheelset_contact(
 }
 
 /// Default: full contact scan every this many evaluations (tracking in between).
-pub const CONTACT_SCAN_INTERVAL: u64 = 8;
+pub const CONTACT_SCAN_INTERVAL: u64 = crate::scenario::Options::DEFAULT_CONTACT_SCAN_EVERY as u64;
 
 /// The assembled system with its work buffers.
 #[derive(Debug, Clone)]

@@ -8,8 +8,8 @@
 use std::fmt::Write as _;
 
 use serde::Serialize;
-use xwind_solver::criteria::LMA_WHEEL_RISE_M;
 use xwind_solver::outcome::{DerailmentMode, Limit};
+use xwind_solver::LMA_WHEEL_RISE_M;
 use xwind_solver::{Criterion, RunStatus, Summary};
 
 use crate::{Boundaries, Comparison, Study};
