@@ -1,0 +1,178 @@
+//! The raw serde form of a sweep file (`deny_unknown_fields`), as read and before validation.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+use serde_json::Value;
+use xwind_solver::TrackKind;
+
+use super::CriteriaSelection;
+use crate::error::SpecError;
+
+/// Which model to run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields)]
+pub struct ModelSection {
+    /// Built-in vehicle: `crh380a` (default when no `file` is given). Not allowed with `file`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub vehicle: Option<String>,
+    /// `ballasted` or `rigid`; replaces the base model's track kind (default: keep it; the
+    /// built-in model is ballasted).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub track: Option<TrackKind>,
+    /// Built-in aerodynamic coefficients: `ice2-estimate` (default when no `file` is given). Not
+    /// allowed with `file` (the file holds its own table).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub aero: Option<String>,
+    /// A model JSON file (as printed by `xwind model show`), relative to the sweep file. The
+    /// caller reads it and passes the [`Model`](xwind_solver::Model) to
+    /// [`SweepSpec::from_file`](super::SweepSpec::from_file).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// Values replaced in the resolved model, by dotted key path (`"vehicle.carbody.mass_kg"`;
+    /// list items by index, `"aero.coefficients.3.cy"`). Applied after `track`; the model is then
+    /// validated again.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub overrides: BTreeMap<String, Value>,
+}
+
+/// Time settings of every run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SimulationSection {
+    /// Simulated time after wind entry, s (default 3.0; allowed 0.001 … 600).
+    #[serde(default = "default_duration")]
+    pub duration_s: f64,
+    /// Integration time step, s (default 1e-4; allowed 1e-7 … 1e-2, and below the model's
+    /// stability limit, which the solver checks).
+    #[serde(default = "default_dt")]
+    pub dt_s: f64,
+    /// Time at which the car body enters the wind, s (default 0.2; allowed 0 … 10).
+    #[serde(default = "default_entry")]
+    pub wind_entry_s: f64,
+}
+
+fn default_duration() -> f64 {
+    3.0
+}
+fn default_dt() -> f64 {
+    1e-4
+}
+fn default_entry() -> f64 {
+    0.2
+}
+fn default_min() -> f64 {
+    0.0
+}
+fn default_tolerance() -> f64 {
+    0.1
+}
+
+fn default_warm_start() -> bool {
+    true
+}
+
+impl Default for SimulationSection {
+    fn default() -> Self {
+        SimulationSection {
+            duration_s: default_duration(),
+            dt_s: default_dt(),
+            wind_entry_s: default_entry(),
+        }
+    }
+}
+
+/// The grid: every vehicle speed with every attack angle.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GridSection {
+    /// Vehicle speeds V_T, km/h, strictly increasing (allowed 10 … 600).
+    pub vehicle_speed_kmh: Vec<f64>,
+    /// Wind attack angles α_w, degrees, strictly increasing (allowed 0 … 360).
+    pub attack_angle_deg: Vec<f64>,
+}
+
+/// The wind-speed search range.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct WindRange {
+    /// Lowest wind U_min, m/s (default 0; allowed 0 … 100, below `max`).
+    #[serde(default = "default_min")]
+    pub min: f64,
+    /// Highest wind U_max, m/s (allowed 0 … 100, above `min`).
+    pub max: f64,
+    /// Width of the final bracket of each critical speed, m/s (default 0.1; allowed 0.001 …
+    /// max − min).
+    #[serde(default = "default_tolerance")]
+    pub tolerance: f64,
+    /// Warm start (default true): search the grid points in hierarchical levels and start each
+    /// point's search from critical speeds interpolated from the points around it (see
+    /// `xwind_sweep::search::schedule`); false searches every point from scratch, all in parallel.
+    #[serde(default = "default_warm_start")]
+    pub warm_start: bool,
+}
+
+/// The winds of a parameter study (`"study": { "wind_speed_ms": [..] }`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StudySection {
+    /// Wind speeds U simulated at every grid point, m/s, strictly increasing (allowed 0 … 100).
+    pub wind_speed_ms: Vec<f64>,
+}
+
+/// A sweep file as read (unvalidated).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SweepFile {
+    /// Name; also the results folder `results/<name>/` (letters, digits, `-`, `_`, `.`).
+    pub name: String,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// Which model.
+    #[serde(default)]
+    pub model: ModelSection,
+    /// Time settings of every run.
+    #[serde(default)]
+    pub simulation: SimulationSection,
+    /// The grid.
+    pub grid: GridSection,
+    /// The wind-speed search range (required unless `study` is given; not allowed with it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wind_speed_ms: Option<WindRange>,
+    /// A parameter study instead of a search: the winds simulated at every grid point.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study: Option<StudySection>,
+    /// Criteria to search, or to report in a study (default `"all"`).
+    #[serde(default)]
+    pub criteria: CriteriaSelection,
+}
+
+impl SweepFile {
+    /// Parse sweep-file JSON. Errors name the key path (`grid.vehicle_speed_kmh[2]`).
+    pub fn from_json(text: &str) -> Result<SweepFile, SpecError> {
+        let de = &mut serde_json::Deserializer::from_str(text);
+        let file = serde_path_to_error::deserialize(&mut *de).map_err(|e| {
+            let path = e.path().to_string();
+            let key = if path == "." {
+                String::from("(top level)")
+            } else {
+                path
+            };
+            SpecError::new(key, e.into_inner().to_string())
+        })?;
+        // Text after the sweep's object is refused, not ignored (SPEC §10).
+        de.end().map_err(|e| {
+            SpecError::new(
+                "(top level)",
+                format!("{e} after the sweep's JSON object: a sweep file holds one object"),
+            )
+        })?;
+        Ok(file)
+    }
+
+    /// The model file named by the sweep, if any (the caller reads it).
+    pub fn model_file(&self) -> Option<&str> {
+        self.model.file.as_deref()
+    }
+}

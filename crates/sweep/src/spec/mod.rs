@@ -1,0 +1,189 @@
+//! Sweep files (SPEC §5). Two-phase input (STYLE §4): [`SweepFile`] is the raw serde form
+//! (`deny_unknown_fields`); [`SweepSpec::from_file`] validates it and resolves the model, with errors
+//! that name the key and the allowed range.
+//!
+//! ```json
+//! {
+//!   "name": "fig12a",
+//!   "description": "Safety boundaries vs vehicle speed, wind perpendicular (paper Fig. 12a)",
+//!   "model": { "vehicle": "crh380a", "track": "ballasted", "aero": "ice2-estimate",
+//!              "overrides": { "criteria.unloading": 0.9 } },
+//!   "simulation": { "duration_s": 3.0, "dt_s": 1e-4, "wind_entry_s": 0.2 },
+//!   "grid": { "vehicle_speed_kmh": [200, 250, 300, 350, 400], "attack_angle_deg": [90] },
+//!   "wind_speed_ms": { "min": 0.0, "max": 60.0, "tolerance": 0.1 },
+//!   "criteria": "all"
+//! }
+//! ```
+//!
+//! A **parameter study** (paper Figs. 10–11) replaces the search range by a list of winds:
+//! `"study": { "wind_speed_ms": [12, 16, 20, 24] }` simulates every grid point at every listed
+//! wind and records the criteria values ([`crate::study`]); it searches nothing, so a study has no
+//! `wind_speed_ms` search range (giving both is an error). A sweep is one or the other
+//! ([`SweepMode`]).
+
+mod criteria;
+mod file;
+mod mode;
+mod model;
+mod validate;
+
+use serde::Serialize;
+use serde_json::{json, Value};
+
+use crate::grid::{grid_points, GridPoint};
+use crate::hash::config_hash;
+use crate::search::{SearchConfig, SecantVariable};
+use crate::{PROGRAM_VERSION, SEARCH_VERSION};
+use xwind_solver::Model;
+
+pub use criteria::CriteriaSelection;
+pub use file::{GridSection, ModelSection, SimulationSection, StudySection, SweepFile, WindRange};
+pub use mode::SweepMode;
+
+/// The only built-in vehicle.
+pub const BUILTIN_VEHICLE: &str = "crh380a";
+/// The only built-in aerodynamic coefficient set.
+pub const BUILTIN_AERO: &str = "ice2-estimate";
+
+/// Allowed vehicle speeds, km/h (the solver's scenario range).
+pub const SPEED_RANGE_KMH: (f64, f64) = (10.0, 600.0);
+/// Allowed attack angles, degrees.
+pub const ANGLE_RANGE_DEG: (f64, f64) = (0.0, 360.0);
+/// Allowed wind speeds, m/s.
+pub const WIND_RANGE_MS: (f64, f64) = (0.0, 100.0);
+
+/// A validated sweep with its resolved model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSpec {
+    /// Name (results folder).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The model section as given (the record of where the model came from).
+    pub model_section: ModelSection,
+    /// The resolved, validated model (base, then track, then overrides).
+    pub model: Model,
+    /// Time settings.
+    pub simulation: SimulationSection,
+    /// The grid.
+    pub grid: GridSection,
+    /// Search (with its range) or study (with its winds).
+    pub mode: SweepMode,
+    /// Criterion keys, in [`CRITERIA`](xwind_solver::CRITERIA) order.
+    pub criteria: Vec<String>,
+}
+
+/// The resolved sweep as written to manifests (the model is written beside it).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ResolvedSweep<'a> {
+    /// Name.
+    pub name: &'a str,
+    /// Description.
+    pub description: &'a str,
+    /// Model section as given.
+    pub model: &'a ModelSection,
+    /// Time settings.
+    pub simulation: &'a SimulationSection,
+    /// Grid.
+    pub grid: &'a GridSection,
+    /// Search range (search sweeps).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub wind_speed_ms: Option<&'a WindRange>,
+    /// Study winds (parameter studies).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub study: Option<&'a StudySection>,
+    /// Criteria (resolved list).
+    pub criteria: &'a [String],
+}
+
+impl SweepSpec {
+    /// The search range, for a search sweep.
+    pub fn search_range(&self) -> Option<&WindRange> {
+        match &self.mode {
+            SweepMode::Search(w) => Some(w),
+            SweepMode::Study(_) => None,
+        }
+    }
+
+    /// The study section, for a parameter study.
+    pub fn study(&self) -> Option<&StudySection> {
+        match &self.mode {
+            SweepMode::Study(s) => Some(s),
+            SweepMode::Search(_) => None,
+        }
+    }
+
+    /// Whether this sweep is a parameter study.
+    pub fn is_study(&self) -> bool {
+        self.study().is_some()
+    }
+
+    /// The search configuration of every grid point (`None` for a study).
+    pub fn search_config(&self) -> Option<SearchConfig> {
+        self.search_range().map(|w| SearchConfig {
+            u_min_ms: w.min,
+            u_max_ms: w.max,
+            tolerance_ms: w.tolerance,
+            criteria: self.criteria.clone(),
+            secant_variable: SecantVariable::default(),
+            warm_start: w.warm_start,
+        })
+    }
+
+    /// Simulations of the whole sweep when known up front: grid points × study winds for a study,
+    /// `None` for a search (its run count depends on what it finds).
+    pub fn simulations_total(&self) -> Option<usize> {
+        self.study()
+            .map(|s| self.points().len() * s.wind_speed_ms.len())
+    }
+
+    /// Grid points, row-major over `[speed][angle]`.
+    pub fn points(&self) -> Vec<GridPoint> {
+        grid_points(&self.grid.vehicle_speed_kmh, &self.grid.attack_angle_deg)
+    }
+
+    /// The resolved sweep (for manifests).
+    pub fn resolved(&self) -> ResolvedSweep<'_> {
+        ResolvedSweep {
+            name: &self.name,
+            description: &self.description,
+            model: &self.model_section,
+            simulation: &self.simulation,
+            grid: &self.grid,
+            wind_speed_ms: self.search_range(),
+            study: self.study(),
+            criteria: &self.criteria,
+        }
+    }
+
+    /// Hash of everything that determines the results: the resolved model, simulation settings,
+    /// grid and program version; for a search also the search range, criteria, search
+    /// configuration and algorithm; for a study the study winds. Name and description are left
+    /// out (renaming a sweep does not invalidate its journal), and so are a study's criteria:
+    /// every run records every criterion, so choosing other criteria reuses the journal.
+    pub fn config_hash(&self) -> String {
+        config_hash(&self.hash_input())
+    }
+
+    /// The JSON value that [`Self::config_hash`] hashes.
+    pub fn hash_input(&self) -> Value {
+        match &self.mode {
+            SweepMode::Search(_) => json!({
+                "program_version": PROGRAM_VERSION,
+                "search_version": SEARCH_VERSION,
+                "search": self.search_config(),
+                "simulation": self.simulation,
+                "grid": self.grid,
+                "model": self.model,
+            }),
+            SweepMode::Study(study) => json!({
+                "program_version": PROGRAM_VERSION,
+                "mode": "study",
+                "study": study,
+                "simulation": self.simulation,
+                "grid": self.grid,
+                "model": self.model,
+            }),
+        }
+    }
+}

@@ -1,0 +1,156 @@
+//! Validation of a sweep file into a [`SweepSpec`]: ranges, grid axes, the name, and the
+//! solver's own check of every scenario of the grid.
+
+use xwind_solver::{Model, Scenario};
+
+use super::criteria::resolve_criteria;
+use super::mode::resolve_mode;
+use super::model::resolve_model;
+use super::{SweepFile, SweepMode, SweepSpec, ANGLE_RANGE_DEG, SPEED_RANGE_KMH};
+use crate::error::SpecError;
+use crate::grid::grid_points;
+
+pub(super) fn check_range(
+    key: &str,
+    v: f64,
+    (lo, hi): (f64, f64),
+    unit: &str,
+) -> Result<(), SpecError> {
+    if !v.is_finite() || v < lo || v > hi {
+        return Err(SpecError::new(
+            key,
+            format!("must be a finite number in [{lo}, {hi}] {unit}, got {v}"),
+        ));
+    }
+    Ok(())
+}
+
+/// A list of distinct values in increasing order within `range` (grid axes, study winds).
+pub(super) fn check_axis(
+    key: &str,
+    values: &[f64],
+    range: (f64, f64),
+    unit: &str,
+) -> Result<(), SpecError> {
+    if values.is_empty() {
+        return Err(SpecError::new(
+            key,
+            format!(
+                "the list is empty: give at least one value in [{}, {}] {unit}",
+                range.0, range.1
+            ),
+        ));
+    }
+    for (i, &v) in values.iter().enumerate() {
+        check_range(&format!("{key}[{i}]"), v, range, unit)?;
+    }
+    for (i, &v) in values.iter().enumerate() {
+        if let Some(j) = values[..i].iter().position(|&w| w == v) {
+            return Err(SpecError::new(
+                format!("{key}[{i}]"),
+                format!("duplicate value {v} (also at [{j}]); every value must be distinct"),
+            ));
+        }
+    }
+    for i in 1..values.len() {
+        if values[i] < values[i - 1] {
+            return Err(SpecError::new(
+                format!("{key}[{i}]"),
+                format!(
+                    "values must be in increasing order ({} after {})",
+                    values[i],
+                    values[i - 1]
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+pub(super) fn check_name(name: &str) -> Result<(), SpecError> {
+    let ok = !name.is_empty()
+        && name.len() <= 100
+        && !name.starts_with('.')
+        && name
+            .chars()
+            .all(|c| c.is_ascii_alphanumeric() || matches!(c, '-' | '_' | '.'));
+    if ok {
+        Ok(())
+    } else {
+        Err(SpecError::new(
+            "name",
+            format!(
+                "'{name}' is not a valid name: use 1–100 letters, digits, '-', '_' or '.' (not starting with '.'); it names the results folder"
+            ),
+        ))
+    }
+}
+
+impl SweepSpec {
+    /// Parse and validate sweep JSON with the built-in model (no `model.file`).
+    pub fn from_json(text: &str) -> Result<SweepSpec, SpecError> {
+        SweepSpec::from_file(SweepFile::from_json(text)?, None)
+    }
+
+    /// Validate a sweep file. `base_model` is the model read from `model.file` (required exactly
+    /// when the sweep names one); otherwise the built-in model is used.
+    pub fn from_file(file: SweepFile, base_model: Option<Model>) -> Result<SweepSpec, SpecError> {
+        check_name(&file.name)?;
+        let sim = &file.simulation;
+        check_range("simulation.duration_s", sim.duration_s, (0.001, 600.0), "s")?;
+        check_range("simulation.dt_s", sim.dt_s, (1e-7, 1e-2), "s")?;
+        check_range(
+            "simulation.wind_entry_s",
+            sim.wind_entry_s,
+            (0.0, 10.0),
+            "s",
+        )?;
+        check_axis(
+            "grid.vehicle_speed_kmh",
+            &file.grid.vehicle_speed_kmh,
+            SPEED_RANGE_KMH,
+            "km/h",
+        )?;
+        check_axis(
+            "grid.attack_angle_deg",
+            &file.grid.attack_angle_deg,
+            ANGLE_RANGE_DEG,
+            "degrees",
+        )?;
+        let mode = resolve_mode(file.wind_speed_ms, file.study)?;
+        let criteria = resolve_criteria(&file.criteria)?;
+        // Backstop: every scenario of the grid must pass the solver's own checks.
+        let winds = match &mode {
+            SweepMode::Search(w) => vec![w.min, w.max],
+            SweepMode::Study(s) => s.wind_speed_ms.clone(),
+        };
+        for p in grid_points(&file.grid.vehicle_speed_kmh, &file.grid.attack_angle_deg) {
+            for &u in &winds {
+                let sc = Scenario {
+                    vehicle_speed_kmh: p.vehicle_speed_kmh,
+                    wind_speed_ms: u,
+                    attack_angle_deg: p.attack_angle_deg,
+                    wind_entry_s: sim.wind_entry_s,
+                    duration_s: sim.duration_s,
+                };
+                sc.validate().map_err(|e| {
+                    SpecError::new(
+                        "grid",
+                        format!("the solver refuses the scenario V_T = {} km/h, α_w = {}°, U = {u} m/s: {e}", p.vehicle_speed_kmh, p.attack_angle_deg),
+                    )
+                })?;
+            }
+        }
+        let model = resolve_model(&file.model, base_model)?;
+        Ok(SweepSpec {
+            name: file.name,
+            description: file.description,
+            model_section: file.model,
+            model,
+            simulation: file.simulation,
+            grid: file.grid,
+            mode,
+            criteria,
+        })
+    }
+}
