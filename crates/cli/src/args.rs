@@ -77,7 +77,7 @@ pub struct SweepArgs {
     /// journal.damaged.jsonl, every valid record is kept.
     #[arg(long)]
     pub repair: bool,
-    /// Results directory (default: results/<name>).
+    /// Results directory (default: `results/<name>`).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Do not draw the figures at the end.

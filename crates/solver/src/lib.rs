@@ -4,7 +4,7 @@
 //! (2014), "Study on the safety of operating high-speed railway vehicles subjected to crosswinds",
 //! J. Zhejiang Univ-Sci A 15(9):694–710 (equation numbers below are that paper's).
 //!
-//! No file or terminal I/O happens here. The main call is [`simulate`].
+//! No file or terminal I/O happens here. The main call is [`simulate()`].
 
 pub mod error;
 pub mod integrator;

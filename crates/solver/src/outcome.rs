@@ -221,7 +221,7 @@ impl History {
     }
 }
 
-/// The result of [`crate::simulate`].
+/// The result of [`crate::simulate()`].
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Outcome {
     /// Summary (criteria, peaks, status).

@@ -90,7 +90,7 @@ impl Default for Options {
 
 impl Options {
     /// Validate the value ranges (the stability limit is checked against the model in
-    /// [`crate::simulate`]).
+    /// [`crate::simulate()`]).
     pub fn validate(&self) -> Result<(), InputError> {
         let mut c = Checker::new();
         c.range("dt_s", self.dt_s, 1e-7, 1e-2);

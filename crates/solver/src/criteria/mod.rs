@@ -140,7 +140,7 @@ pub struct MonitorSetup {
 }
 
 /// The monitors of every criterion of [`Criterion::ALL`] but `derailment` (see
-/// [`catalogue`]'s `monitors`).
+/// the criteria catalogue's `monitors`).
 #[derive(Debug, Clone)]
 pub struct Monitors {
     monitors: Vec<Box<dyn Monitor>>,

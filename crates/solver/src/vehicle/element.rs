@@ -10,7 +10,7 @@
 use super::bump_stop::BumpStop;
 use super::damper::SeriesDamper;
 
-/// A sparse kinematic row: Δ = Σ coef[k]·q[idx[k]] (up to six terms).
+/// A sparse kinematic row: Δ = Σ `coef[k]·q[idx[k]]` (up to six terms).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Row {
     /// Number of terms used.
