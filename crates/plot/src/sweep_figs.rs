@@ -8,15 +8,16 @@
 //! (U_cr ≤ U_min); an unresolved one (a run diverged in its bracket) has no marker. Lines join
 //! only converged values.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 use plotters::prelude::*;
 use xwind_sweep::{Boundaries, SearchStatus};
 
 use crate::caption::{caption_height, draw_caption, draw_title, Provenance};
-use crate::draw::{self, legend, legend_size, LegendRow, Stroke, Swatch, Txt, H, V};
+use crate::draw::{self, legend, legend_size, Area, LegendRow, Stroke, Swatch, Txt, H, V};
 use crate::error::PlotError;
-use crate::frame::{axes, AxesOpts};
+use crate::frame::{axes, AxesOpts, Frame};
 use crate::projection::{draw_faces, shade, tick_digits, ticks, Face, View};
 use crate::style::{
     style_or_default, Marker, AREA_DERAILMENT, AREA_DERAILMENT_TEXT, AREA_SAFE, AREA_SAFE_TEXT,
@@ -115,74 +116,7 @@ pub fn fig12_boundaries(
     let umin_v = vec![u_min; xs.len()];
     let umax_v = vec![u_max; xs.len()];
 
-    // Legend.
-    let mut rows = Vec::new();
-    // Seen: not reached, exceeded at U_min, unresolved, above derailment.
-    let mut any = (false, false, false, false);
-    for key in &b.criteria {
-        let st = style_or_default(key);
-        let mut label = crate::style::criterion_name(key);
-        if key == &b.warning_criterion {
-            label = format!("{label} = B_{{W}}");
-        } else if key == &b.derailment_criterion {
-            label = "B_{D} (dynamic derailment)".to_string();
-        }
-        let mut row = LegendRow::new(
-            Swatch::Line(
-                Stroke::solid(st.color, st.line_width),
-                Some((st.marker, st.color, true)),
-            ),
-            label,
-        )
-        .note(key.clone());
-        if st.line_width > 2 {
-            row = row.bold();
-        }
-        rows.push(row);
-        for i in 0..xs.len() {
-            let (s, a) = idx(i);
-            match at(b, s, a, key).map(|x| x.0) {
-                Some(SearchStatus::NotReached) => any.0 = true,
-                Some(SearchStatus::ExceededAtMin) => any.1 = true,
-                Some(SearchStatus::Converged) => {}
-                Some(SearchStatus::AboveDerailment) => any.3 = true,
-                _ => any.2 = true,
-            }
-        }
-    }
-    if w.iter().chain(&d).any(|v| v.is_finite()) {
-        rows.push(LegendRow::new(Swatch::None, ""));
-        rows.push(LegendRow::new(Swatch::Fill(AREA_SAFE), "A_{S} safe area"));
-        rows.push(LegendRow::new(
-            Swatch::Fill(AREA_WARNING),
-            "A_{W} warning area",
-        ));
-        rows.push(LegendRow::new(
-            Swatch::Fill(AREA_DERAILMENT),
-            "A_{D} derailment area",
-        ));
-    }
-    rows.push(LegendRow::new(Swatch::None, ""));
-    let grey = RGBColor(0x44, 0x44, 0x44);
-    rows.push(LegendRow::new(
-        Swatch::Marker(Marker::Circle, grey, true),
-        "U_{cr} found",
-    ));
-    if any.0 {
-        rows.push(
-            LegendRow::new(Swatch::Marker(Marker::Circle, grey, false), "not reached:")
-                .second(format!("U_{{cr}} ≥ U_{{max}} = {}", draw::num(u_max, 1))),
-        );
-    }
-    if any.1 {
-        rows.push(
-            LegendRow::new(
-                Swatch::Marker(Marker::Circle, grey, false),
-                "exceeded at U_{min}:",
-            )
-            .second(format!("U_{{cr}} ≤ {}", draw::num(u_min, 1))),
-        );
-    }
+    let (rows, any) = fig12_legend(b, xs, &*idx, &w, &d, (u_min, u_max));
     let (lw, _) = legend_size(&rows);
     let mut notes = vec![format!(
         "U_{{cr}}: lowest wind at which a criterion reaches its limit (search {}–{} m/s, tolerance {} m/s). B_{{W}} = U_{{cr}} of ΔV/V, B_{{D}} = U_{{cr}} of derailment (paper §5).",
@@ -219,121 +153,243 @@ pub fn fig12_boundaries(
             u_max,
             Stroke::dashed(RGBColor(0x88, 0x88, 0x88), 1, (4, 4)),
         )?;
-        // Area labels in the largest free gap between the curves, midway between grid values.
-        let curve = |key: &str, i: usize| -> f64 {
-            let (s, a) = idx(i);
-            match at(b, s, a, key) {
-                Some((SearchStatus::Converged, Some(u))) => u,
-                _ => f64::NAN,
-            }
-        };
-        for (lo, hi, text, color) in [
-            (&umin_v, &lower, "A_{S}", AREA_SAFE_TEXT),
-            (&lower, &d, "A_{W}", AREA_WARNING_TEXT),
-            (&d, &umax_v, "A_{D}", AREA_DERAILMENT_TEXT),
-        ] {
-            let mut best: Option<(f64, f64, f64)> = None; // (gap px, x, y)
-            for i in 0..xs.len() - 1 {
-                let xm = (xs[i] + xs[i + 1]) / 2.0;
-                let (l, h) = ((lo[i] + lo[i + 1]) / 2.0, (hi[i] + hi[i + 1]) / 2.0);
-                if !(l.is_finite() && h.is_finite()) || h <= l {
-                    continue;
-                }
-                let mut ys = vec![l, h];
-                for key in &b.criteria {
-                    let v = (curve(key, i) + curve(key, i + 1)) / 2.0;
-                    if v.is_finite() && v > l && v < h {
-                        ys.push(v);
-                    }
-                }
-                ys.sort_by(f64::total_cmp);
-                for w in ys.windows(2) {
-                    let gap = f.px(xm, w[0]).1 - f.px(xm, w[1]).1;
-                    if best.is_none_or(|b| gap > b.0 + 0.5) {
-                        best = Some((gap, xm, (w[0] + w[1]) / 2.0));
-                    }
-                }
-            }
-            if let Some((gap, xm, ym)) = best {
-                if gap >= 24.0 {
-                    f.text(
-                        area,
-                        (xm, ym),
-                        &Txt::new(text, 22.0)
-                            .bold()
-                            .color(color)
-                            .anchor(H::Center, V::Center),
-                    )?;
-                }
-            }
-        }
-        // Open markers of bounds, side by side at each grid value (kept inside the frame).
-        let mut bound_offset = std::collections::BTreeMap::new();
-        for i in 0..xs.len() {
-            for status in [SearchStatus::NotReached, SearchStatus::ExceededAtMin] {
-                let keys: Vec<&String> = b
-                    .criteria
-                    .iter()
-                    .filter(|k| {
-                        let (s, a) = idx(i);
-                        at(b, s, a, k).map(|x| x.0) == Some(status)
-                    })
-                    .collect();
-                let m = keys.len() as f64;
-                let step = 11.0;
-                let xp = f.px(xs[i], u_max).0;
-                let (mut lo_o, mut hi_o) = (-(m - 1.0) * step / 2.0, (m - 1.0) * step / 2.0);
-                let shift = if xp + hi_o > f.right - 7.0 {
-                    f.right - 7.0 - (xp + hi_o)
-                } else if xp + lo_o < f.left + 7.0 {
-                    f.left + 7.0 - (xp + lo_o)
-                } else {
-                    0.0
-                };
-                lo_o += shift;
-                hi_o += shift;
-                let _ = hi_o;
-                for (k, key) in keys.iter().enumerate() {
-                    bound_offset.insert((i, (*key).clone()), lo_o + k as f64 * step);
-                }
-            }
-        }
-        // Criteria: thin ones first, B_W and B_D on top.
-        let mut keys: Vec<&String> = b.criteria.iter().collect();
-        keys.sort_by_key(|k| style_or_default(k).line_width);
-        for key in keys {
-            let st = style_or_default(key);
-            let jitter = |i: usize| bound_offset.get(&(i, key.clone())).copied().unwrap_or(0.0);
-            let pts: Vec<(f64, f64)> = (0..xs.len())
-                .map(|i| {
-                    let (s, a) = idx(i);
-                    match at(b, s, a, key) {
-                        Some((SearchStatus::Converged, Some(u))) => (xs[i], u),
-                        _ => (xs[i], f64::NAN),
-                    }
-                })
-                .collect();
-            f.line(area, &pts, Stroke::solid(st.color, st.line_width))?;
-            for i in 0..xs.len() {
-                let (s, a) = idx(i);
-                match at(b, s, a, key) {
-                    Some((SearchStatus::Converged, Some(u))) => {
-                        f.marker(area, (xs[i], u), 0.0, st.marker, st.color, true)?
-                    }
-                    Some((SearchStatus::NotReached, _)) => {
-                        f.marker(area, (xs[i], u_max), jitter(i), st.marker, st.color, false)?
-                    }
-                    Some((SearchStatus::ExceededAtMin, _)) => {
-                        f.marker(area, (xs[i], u_min), jitter(i), st.marker, st.color, false)?
-                    }
-                    _ => {}
-                }
-            }
-        }
+        draw_area_labels(area, &f, b, xs, &*idx, [&umin_v, &lower, &d, &umax_v])?;
+        let bound_offset = bound_offsets(&f, b, xs, &*idx, u_max);
+        draw_criteria(area, &f, b, xs, &*idx, &bound_offset, (u_min, u_max))?;
         legend(area, (right + 12, 54), &rows)?;
         draw_caption(area, fh as i32, &notes, prov)
     })?;
     Ok(vec![p])
+}
+
+/// Grid indices `(speed, angle)` of the i-th value along a figure's axis, borrowed.
+type Index<'a> = &'a dyn Fn(usize) -> (usize, usize);
+
+/// The legend rows of Fig. 12 and which points without a number it shows: (not reached,
+/// exceeded at U_min, unresolved, above derailment).
+fn fig12_legend(
+    b: &Boundaries,
+    xs: &[f64],
+    idx: Index,
+    w: &[f64],
+    d: &[f64],
+    (u_min, u_max): (f64, f64),
+) -> (Vec<LegendRow>, (bool, bool, bool, bool)) {
+    let mut rows = Vec::new();
+    // Seen: not reached, exceeded at U_min, unresolved, above derailment.
+    let mut any = (false, false, false, false);
+    for key in &b.criteria {
+        let st = style_or_default(key);
+        let mut label = crate::style::criterion_name(key);
+        if key == &b.warning_criterion {
+            label = format!("{label} = B_{{W}}");
+        } else if key == &b.derailment_criterion {
+            label = "B_{D} (dynamic derailment)".to_string();
+        }
+        let mut row = LegendRow::new(
+            Swatch::Line(
+                Stroke::solid(st.color, st.line_width),
+                Some((st.marker, st.color, true)),
+            ),
+            label,
+        )
+        .note(key.clone());
+        if st.line_width > 2 {
+            row = row.bold();
+        }
+        rows.push(row);
+        for i in 0..xs.len() {
+            let (s, a) = idx(i);
+            match at(b, s, a, key).map(|x| x.0) {
+                Some(SearchStatus::NotReached) => any.0 = true,
+                Some(SearchStatus::ExceededAtMin) => any.1 = true,
+                Some(SearchStatus::Converged) => {}
+                Some(SearchStatus::AboveDerailment) => any.3 = true,
+                _ => any.2 = true,
+            }
+        }
+    }
+    if w.iter().chain(d).any(|v| v.is_finite()) {
+        rows.push(LegendRow::new(Swatch::None, ""));
+        rows.push(LegendRow::new(Swatch::Fill(AREA_SAFE), "A_{S} safe area"));
+        rows.push(LegendRow::new(
+            Swatch::Fill(AREA_WARNING),
+            "A_{W} warning area",
+        ));
+        rows.push(LegendRow::new(
+            Swatch::Fill(AREA_DERAILMENT),
+            "A_{D} derailment area",
+        ));
+    }
+    rows.push(LegendRow::new(Swatch::None, ""));
+    let grey = RGBColor(0x44, 0x44, 0x44);
+    rows.push(LegendRow::new(
+        Swatch::Marker(Marker::Circle, grey, true),
+        "U_{cr} found",
+    ));
+    if any.0 {
+        rows.push(
+            LegendRow::new(Swatch::Marker(Marker::Circle, grey, false), "not reached:")
+                .second(format!("U_{{cr}} ≥ U_{{max}} = {}", draw::num(u_max, 1))),
+        );
+    }
+    if any.1 {
+        rows.push(
+            LegendRow::new(
+                Swatch::Marker(Marker::Circle, grey, false),
+                "exceeded at U_{min}:",
+            )
+            .second(format!("U_{{cr}} ≤ {}", draw::num(u_min, 1))),
+        );
+    }
+    (rows, any)
+}
+
+/// Area labels in the largest free gap between the curves, midway between grid values; `levels`
+/// are U_min, the lower of B_W and B_D, B_D and U_max at each grid value.
+fn draw_area_labels(
+    area: &Area,
+    f: &Frame,
+    b: &Boundaries,
+    xs: &[f64],
+    idx: Index,
+    [umin_v, lower, d, umax_v]: [&[f64]; 4],
+) -> Result<(), PlotError> {
+    let curve = |key: &str, i: usize| -> f64 {
+        let (s, a) = idx(i);
+        match at(b, s, a, key) {
+            Some((SearchStatus::Converged, Some(u))) => u,
+            _ => f64::NAN,
+        }
+    };
+    for (lo, hi, text, color) in [
+        (umin_v, lower, "A_{S}", AREA_SAFE_TEXT),
+        (lower, d, "A_{W}", AREA_WARNING_TEXT),
+        (d, umax_v, "A_{D}", AREA_DERAILMENT_TEXT),
+    ] {
+        let mut best: Option<(f64, f64, f64)> = None; // (gap px, x, y)
+        for i in 0..xs.len() - 1 {
+            let xm = (xs[i] + xs[i + 1]) / 2.0;
+            let (l, h) = ((lo[i] + lo[i + 1]) / 2.0, (hi[i] + hi[i + 1]) / 2.0);
+            if !(l.is_finite() && h.is_finite()) || h <= l {
+                continue;
+            }
+            let mut ys = vec![l, h];
+            for key in &b.criteria {
+                let v = (curve(key, i) + curve(key, i + 1)) / 2.0;
+                if v.is_finite() && v > l && v < h {
+                    ys.push(v);
+                }
+            }
+            ys.sort_by(f64::total_cmp);
+            for w in ys.windows(2) {
+                let gap = f.px(xm, w[0]).1 - f.px(xm, w[1]).1;
+                if best.is_none_or(|b| gap > b.0 + 0.5) {
+                    best = Some((gap, xm, (w[0] + w[1]) / 2.0));
+                }
+            }
+        }
+        if let Some((gap, xm, ym)) = best {
+            if gap >= 24.0 {
+                f.text(
+                    area,
+                    (xm, ym),
+                    &Txt::new(text, 22.0)
+                        .bold()
+                        .color(color)
+                        .anchor(H::Center, V::Center),
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Open markers of bounds, side by side at each grid value (kept inside the frame): the
+/// horizontal offset in px of each (grid value, criterion).
+fn bound_offsets(
+    f: &Frame,
+    b: &Boundaries,
+    xs: &[f64],
+    idx: Index,
+    u_max: f64,
+) -> BTreeMap<(usize, String), f64> {
+    let mut bound_offset = BTreeMap::new();
+    for i in 0..xs.len() {
+        for status in [SearchStatus::NotReached, SearchStatus::ExceededAtMin] {
+            let keys: Vec<&String> = b
+                .criteria
+                .iter()
+                .filter(|k| {
+                    let (s, a) = idx(i);
+                    at(b, s, a, k).map(|x| x.0) == Some(status)
+                })
+                .collect();
+            let m = keys.len() as f64;
+            let step = 11.0;
+            let xp = f.px(xs[i], u_max).0;
+            let (mut lo_o, mut hi_o) = (-(m - 1.0) * step / 2.0, (m - 1.0) * step / 2.0);
+            let shift = if xp + hi_o > f.right - 7.0 {
+                f.right - 7.0 - (xp + hi_o)
+            } else if xp + lo_o < f.left + 7.0 {
+                f.left + 7.0 - (xp + lo_o)
+            } else {
+                0.0
+            };
+            lo_o += shift;
+            hi_o += shift;
+            let _ = hi_o;
+            for (k, key) in keys.iter().enumerate() {
+                bound_offset.insert((i, (*key).clone()), lo_o + k as f64 * step);
+            }
+        }
+    }
+    bound_offset
+}
+
+/// Criteria: thin ones first, B_W and B_D on top; a line through the converged values, a filled
+/// marker at each, open markers at U_max (not reached) and U_min (exceeded at U_min).
+fn draw_criteria(
+    area: &Area,
+    f: &Frame,
+    b: &Boundaries,
+    xs: &[f64],
+    idx: Index,
+    bound_offset: &BTreeMap<(usize, String), f64>,
+    (u_min, u_max): (f64, f64),
+) -> Result<(), PlotError> {
+    let mut keys: Vec<&String> = b.criteria.iter().collect();
+    keys.sort_by_key(|k| style_or_default(k).line_width);
+    for key in keys {
+        let st = style_or_default(key);
+        let jitter = |i: usize| bound_offset.get(&(i, key.clone())).copied().unwrap_or(0.0);
+        let pts: Vec<(f64, f64)> = (0..xs.len())
+            .map(|i| {
+                let (s, a) = idx(i);
+                match at(b, s, a, key) {
+                    Some((SearchStatus::Converged, Some(u))) => (xs[i], u),
+                    _ => (xs[i], f64::NAN),
+                }
+            })
+            .collect();
+        f.line(area, &pts, Stroke::solid(st.color, st.line_width))?;
+        for i in 0..xs.len() {
+            let (s, a) = idx(i);
+            match at(b, s, a, key) {
+                Some((SearchStatus::Converged, Some(u))) => {
+                    f.marker(area, (xs[i], u), 0.0, st.marker, st.color, true)?
+                }
+                Some((SearchStatus::NotReached, _)) => {
+                    f.marker(area, (xs[i], u_max), jitter(i), st.marker, st.color, false)?
+                }
+                Some((SearchStatus::ExceededAtMin, _)) => {
+                    f.marker(area, (xs[i], u_min), jitter(i), st.marker, st.color, false)?
+                }
+                _ => {}
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Fig. 13: the surfaces B_W (lower) and B_D (upper) over (V_T, α_w), with the areas A_S, A_W,
