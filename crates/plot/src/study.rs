@@ -17,7 +17,7 @@ use xwind_sweep::{Study, StudyRunStatus};
 
 use crate::caption::{caption_height, draw_caption, draw_title, Provenance};
 use crate::contour::level_segments;
-use crate::draw::{self, legend, legend_size, LegendRow, Stroke, Swatch, Txt, H, V};
+use crate::draw::{self, legend, legend_size, Area, LegendRow, Stroke, Swatch, Txt, H, V};
 use crate::error::PlotError;
 use crate::frame::{axes, nice_range, AxesOpts};
 use crate::maps::{colorbar, map_panel, viridis, Cell, MapPanel};
@@ -372,28 +372,7 @@ pub fn fig11_study_speed_wind(
     let mut out = Vec::new();
 
     // 2-D maps.
-    let cells = |z: &[Vec<f64>], digits: usize, clip: Option<f64>| -> Vec<Vec<Cell>> {
-        z.iter()
-            .map(|r| {
-                r.iter()
-                    .map(|v| Cell {
-                        value: *v,
-                        label: match clip {
-                            Some(l) if *v >= l => format!("≥{}", draw::num(l, 1)),
-                            _ if v.is_finite() => draw::num(*v, digits),
-                            _ => String::new(),
-                        },
-                        fill: WHITE,
-                    })
-                    .collect()
-            })
-            .collect()
-    };
-    let range = |z: &[Vec<f64>], lo: f64, hi: f64| {
-        let r = nice_range(z.iter().flatten().copied(), &[lo, hi], 0.0);
-        (r.0.max(lo.min(r.0)), r.1)
-    };
-    let ru = range(&du, 0.0, lim_u.max(1.0));
+    let ru = fig11_range(&du, 0.0, lim_u.max(1.0));
     let rz = (0.0, lim_z);
     let x_label = "vehicle speed V_{T} (km/h)";
     let y_label = "wind speed U (m/s)";
@@ -403,7 +382,7 @@ pub fn fig11_study_speed_wind(
         y_label,
         xs: &st.speeds,
         ys: &st.winds,
-        cells: cells(&du, 2, None),
+        cells: fig11_cells(&du, 2, None),
         contour: Some((lim_u, du.clone(), "limit".into())),
     };
     let pb = MapPanel {
@@ -412,7 +391,7 @@ pub fn fig11_study_speed_wind(
         y_label,
         xs: &st.speeds,
         ys: &st.winds,
-        cells: cells(&zc, 1, Some(lim_z)),
+        cells: fig11_cells(&zc, 1, Some(lim_z)),
         contour: Some((lim_z, zu.clone(), "limit".into())),
     };
     let (fw, fh) = (1000u32, 900u32);
@@ -459,67 +438,111 @@ pub fn fig11_study_speed_wind(
             .into_iter()
             .enumerate()
             {
-                let x0 = 500.0 * k as f64;
-                Txt::new(ptitle, font::PANEL)
-                    .anchor(H::Left, V::Top)
-                    .draw(area, (x0 as i32 + 14, 42))?;
-                let view = View::fit(
-                    [
-                        (st.speeds[0], st.speeds[st.speeds.len() - 1]),
-                        (st.winds[0], st.winds[st.winds.len() - 1]),
-                        zr,
-                    ],
-                    35.0,
-                    24.0,
-                    (x0, 64.0, x0 + 500.0, bottom),
-                    (92.0, 10.0, 58.0, 62.0),
-                );
-                let tk = [
-                    ticks(view.ranges()[0], 4),
-                    ticks(view.ranges()[1], 4),
-                    ticks(zr, 5),
-                ];
-                let dg = [
-                    tick_digits(&tk[0]),
-                    tick_digits(&tk[1]),
-                    tick_digits(&tk[2]),
-                ];
-                view.draw_box(area, ["V_{T} (km/h)", "U (m/s)", ztitle], tk, dg)?;
-                let mut faces = Vec::new();
-                let span = (zr.1 - zr.0).max(1e-12);
-                for i in 0..st.speeds.len() - 1 {
-                    for j in 0..st.winds.len() - 1 {
-                        let c = [
-                            [st.speeds[i], st.winds[j], z_draw[i][j]],
-                            [st.speeds[i + 1], st.winds[j], z_draw[i + 1][j]],
-                            [st.speeds[i + 1], st.winds[j + 1], z_draw[i + 1][j + 1]],
-                            [st.speeds[i], st.winds[j + 1], z_draw[i][j + 1]],
-                        ];
-                        if c.iter().any(|p| !p[2].is_finite()) {
-                            continue;
-                        }
-                        let mean = c.iter().map(|p| p[2]).sum::<f64>() / 4.0;
-                        let base = viridis((mean - zr.0) / span);
-                        faces.push(Face {
-                            corners: c.to_vec(),
-                            fill: shade(&view, &c, base).to_rgba(),
-                            edge: RGBColor(0x30, 0x30, 0x30).mix(0.5),
-                            dashed: false,
-                        });
-                    }
-                }
-                draw_faces(area, &view, &mut faces)?;
-                for (a, b) in level_segments(&st.speeds, &st.winds, z_raw, lim) {
-                    let pa = view.px([a.0, a.1, lim.min(zr.1)]);
-                    let pb = view.px([b.0, b.1, lim.min(zr.1)]);
-                    draw::polyline(area, &[pa, pb], Stroke::solid(WHITE, 6))?;
-                    draw::polyline(area, &[pa, pb], Stroke::solid(LIMIT_COLOR, 4))?;
-                }
+                fig11_surface(area, st, k, z_draw, z_raw, lim, zr, ztitle, ptitle, bottom)?;
             }
             draw_caption(area, fh as i32, &notes, prov)
         },
     )?);
     Ok(out)
+}
+
+/// The cells of a Fig. 11 map: the value with `digits` decimals, `≥ clip` at or above `clip`,
+/// blank where the run diverged.
+fn fig11_cells(z: &[Vec<f64>], digits: usize, clip: Option<f64>) -> Vec<Vec<Cell>> {
+    z.iter()
+        .map(|r| {
+            r.iter()
+                .map(|v| Cell {
+                    value: *v,
+                    label: match clip {
+                        Some(l) if *v >= l => format!("≥{}", draw::num(l, 1)),
+                        _ if v.is_finite() => draw::num(*v, digits),
+                        _ => String::new(),
+                    },
+                    fill: WHITE,
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The colour range of a Fig. 11 map: the values' range including `lo` and `hi`.
+fn fig11_range(z: &[Vec<f64>], lo: f64, hi: f64) -> (f64, f64) {
+    let r = nice_range(z.iter().flatten().copied(), &[lo, hi], 0.0);
+    (r.0.max(lo.min(r.0)), r.1)
+}
+
+/// One 3-D surface panel of Fig. 11 (`k` = 0 left, 1 right): the title, the box, the faces
+/// coloured by height (`z_draw`) and the limit contour of `z_raw` at `lim`.
+fn fig11_surface(
+    area: &Area,
+    st: &StudyData,
+    k: usize,
+    z_draw: &[Vec<f64>],
+    z_raw: &[Vec<f64>],
+    lim: f64,
+    zr: (f64, f64),
+    ztitle: &str,
+    ptitle: &str,
+    bottom: f64,
+) -> Result<(), PlotError> {
+    let x0 = 500.0 * k as f64;
+    Txt::new(ptitle, font::PANEL)
+        .anchor(H::Left, V::Top)
+        .draw(area, (x0 as i32 + 14, 42))?;
+    let view = View::fit(
+        [
+            (st.speeds[0], st.speeds[st.speeds.len() - 1]),
+            (st.winds[0], st.winds[st.winds.len() - 1]),
+            zr,
+        ],
+        35.0,
+        24.0,
+        (x0, 64.0, x0 + 500.0, bottom),
+        (92.0, 10.0, 58.0, 62.0),
+    );
+    let tk = [
+        ticks(view.ranges()[0], 4),
+        ticks(view.ranges()[1], 4),
+        ticks(zr, 5),
+    ];
+    let dg = [
+        tick_digits(&tk[0]),
+        tick_digits(&tk[1]),
+        tick_digits(&tk[2]),
+    ];
+    view.draw_box(area, ["V_{T} (km/h)", "U (m/s)", ztitle], tk, dg)?;
+    let mut faces = Vec::new();
+    let span = (zr.1 - zr.0).max(1e-12);
+    for i in 0..st.speeds.len() - 1 {
+        for j in 0..st.winds.len() - 1 {
+            let c = [
+                [st.speeds[i], st.winds[j], z_draw[i][j]],
+                [st.speeds[i + 1], st.winds[j], z_draw[i + 1][j]],
+                [st.speeds[i + 1], st.winds[j + 1], z_draw[i + 1][j + 1]],
+                [st.speeds[i], st.winds[j + 1], z_draw[i][j + 1]],
+            ];
+            if c.iter().any(|p| !p[2].is_finite()) {
+                continue;
+            }
+            let mean = c.iter().map(|p| p[2]).sum::<f64>() / 4.0;
+            let base = viridis((mean - zr.0) / span);
+            faces.push(Face {
+                corners: c.to_vec(),
+                fill: shade(&view, &c, base).to_rgba(),
+                edge: RGBColor(0x30, 0x30, 0x30).mix(0.5),
+                dashed: false,
+            });
+        }
+    }
+    draw_faces(area, &view, &mut faces)?;
+    for (a, b) in level_segments(&st.speeds, &st.winds, z_raw, lim) {
+        let pa = view.px([a.0, a.1, lim.min(zr.1)]);
+        let pb = view.px([b.0, b.1, lim.min(zr.1)]);
+        draw::polyline(area, &[pa, pb], Stroke::solid(WHITE, 6))?;
+        draw::polyline(area, &[pa, pb], Stroke::solid(LIMIT_COLOR, 4))?;
+    }
+    Ok(())
 }
 
 /// Every study figure the axes allow: Fig. 10 for each vehicle speed when there are several
