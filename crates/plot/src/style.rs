@@ -65,7 +65,7 @@ const fn style(
 }
 
 /// The table, in the paper's order (§3), then `derailment` (the order of [`Criterion::ALL`]). A
-/// criterion without an entry is drawn in grey ([`style_or_default`]).
+/// criterion without an entry is drawn in grey.
 pub const CRITERION_STYLES: &[CriterionStyle] = &[
     style(
         Criterion::Nadal,

@@ -147,7 +147,7 @@ impl Options {
     pub const CONTACT_SCAN_EVERY_RANGE: (u32, u32) = (1, 50);
 
     /// Validate the value ranges (the stability limit is checked against the model in
-    /// [`crate::simulate`]).
+    /// [`crate::simulate()`]).
     pub fn validate(&self) -> Result<(), InputError> {
         let mut c = Checker::new();
         let (lo, hi) = Options::DT_RANGE_S;
