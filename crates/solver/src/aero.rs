@@ -179,7 +179,7 @@ impl Aero {
 /// The steady aerodynamic overturning moment of a model's car body about the leeward rail
 /// ([`Aero::lee_rail_moment`], Eqs. 26–33 without the ramp), as a function of the scenario's
 /// speeds. Sweeps interpolate it, instead of the wind speed, between grid points (see
-/// `xwind_sweep::warm`).
+/// `xwind_sweep::Schedule`).
 #[derive(Debug, Clone)]
 pub struct SteadyOverturning {
     aero: Aero,
