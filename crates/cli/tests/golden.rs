@@ -117,15 +117,13 @@ fn ballasted_35_ms_is_the_baseline() {
     simulate("ballasted", "35");
 }
 
-#[test]
-fn quick_sweep_boundaries_are_the_baseline() {
-    let dir = std::env::temp_dir().join(format!("xwind-golden-quick-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
+/// Run `sweeps/quick.json` into `dir` (resuming a journal there); its `boundaries.json`.
+fn sweep_quick(dir: &Path) -> String {
     let out = xwind()
         .arg("sweep")
         .arg(workspace().join("sweeps/quick.json"))
         .arg("--out")
-        .arg(&dir)
+        .arg(dir)
         .args(["--no-plot", "--quiet"])
         .output()
         .unwrap();
@@ -134,7 +132,14 @@ fn quick_sweep_boundaries_are_the_baseline() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
-    let text = std::fs::read_to_string(dir.join("boundaries.json")).unwrap();
+    std::fs::read_to_string(dir.join("boundaries.json")).unwrap()
+}
+
+#[test]
+fn quick_sweep_boundaries_are_the_baseline() {
+    let dir = std::env::temp_dir().join(format!("xwind-golden-quick-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let text = sweep_quick(&dir);
     let _ = std::fs::remove_dir_all(&dir);
     check("sweep_quick_boundaries.json", &text);
 }
@@ -149,21 +154,8 @@ fn an_old_journal_resumes_to_the_baseline_without_new_runs() {
     let old = golden("sweep_quick_journal_fac8b66.jsonl");
     let journal = dir.join("journal.jsonl");
     std::fs::copy(&old, &journal).unwrap();
-    let out = xwind()
-        .arg("sweep")
-        .arg(workspace().join("sweeps/quick.json"))
-        .arg("--out")
-        .arg(&dir)
-        .args(["--no-plot", "--quiet"])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let text = sweep_quick(&dir);
     let after = std::fs::read(&journal).unwrap();
-    let text = std::fs::read_to_string(dir.join("boundaries.json")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     assert_eq!(after, std::fs::read(&old).unwrap(), "runs were appended");
     if std::env::var_os("XWIND_BLESS").is_none() {
