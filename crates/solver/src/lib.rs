@@ -8,7 +8,8 @@
 //! (the parameters, [`model`]), a [`Scenario`] and [`Options`] in, an [`Outcome`] out (its
 //! [`Summary`]: every [`Criterion`] judged, the derailment, the peaks; optionally a
 //! [`outcome::History`] whose channels [`channels`] declares). Sweeps continue runs from a
-//! [`Prelude`] and stop them early ([`StopWhen`]).
+//! [`Prelude`] and stop them early ([`StopWhen`]). [`roots`] holds the bracketed root finders
+//! every crate shares.
 //!
 //! The API is what this page lists. The modules marked internal (hidden from these docs: the
 //! vehicle, track, contact, aerodynamics, integrator, the coupled system and the criteria's
@@ -35,7 +36,7 @@ pub mod equilibrium;
 pub mod integrator;
 #[doc(hidden)]
 pub mod profiles;
-mod roots;
+pub mod roots;
 mod simulate;
 #[doc(hidden)]
 pub mod system;

@@ -1,6 +1,7 @@
 //! Bracketed root finders of one variable, shared by the profile resampling (`profiles/`), the
 //! contact ellipse (`contact/hertz.rs`), the contact-geometry settle (`contact/geometry/settle.rs`)
-//! and the conditioning of the ballasted track (`track/ballasted/conditioning.rs`).
+//! the conditioning of the ballasted track (`track/ballasted/conditioning.rs`) and the sweep's warm
+//! start (`xwind_sweep::Schedule`, the wind speed of a predicted load).
 //!
 //! Every finder keeps the root inside a bracket on which the function changes sign, so it cannot
 //! run away. The stopping rules stay with the callers (they differ, and each caller's results are
@@ -10,7 +11,7 @@
 /// Root of `f` on `[a, b]` where f(a), f(b) have opposite signs (or one is zero): Newton steps
 /// with a bisection safeguard. `f` returns (value, derivative). Stops when the Newton step is below
 /// 10⁻¹⁵·(1 + |x|), when the bracket is narrower than 10⁻¹⁶·(1 + |x|), or after 200 steps.
-pub(crate) fn newton_bracketed(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
+pub fn newton_bracketed(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, f64)) -> f64 {
     let (fa, _) = f(a);
     let (fb, _) = f(b);
     if fa == 0.0 {
@@ -50,7 +51,7 @@ pub(crate) fn newton_bracketed(mut a: f64, mut b: f64, f: impl Fn(f64) -> (f64, 
 /// Bisection of `[lo, hi]` for a root located by a predicate: `root_above(x)` is true when the
 /// root lies above x. At most `max_iter` halvings; stops as soon as the bracket is narrower than
 /// `tol`. Returns the final bracket (lo, hi).
-pub(crate) fn bisect(
+pub fn bisect(
     mut lo: f64,
     mut hi: f64,
     max_iter: usize,
@@ -85,7 +86,7 @@ enum End {
 /// The caller evaluates f at a point it chooses — usually [`Self::secant`], safeguarded — and
 /// passes the value to [`Self::update`]; it decides when to stop.
 #[derive(Debug, Clone, Copy)]
-pub(crate) struct Illinois {
+pub struct Illinois {
     lo: f64,
     f_lo: f64,
     hi: f64,
@@ -98,7 +99,7 @@ pub(crate) struct Illinois {
 impl Illinois {
     /// A bracket lo < hi with f(lo) and f(hi) of opposite signs; a zero value counts as negative,
     /// and the sign of f(lo) fixes the orientation.
-    pub(crate) fn new(lo: f64, f_lo: f64, hi: f64, f_hi: f64) -> Self {
+    pub fn new(lo: f64, f_lo: f64, hi: f64, f_hi: f64) -> Self {
         Illinois {
             lo,
             f_lo,
@@ -110,31 +111,31 @@ impl Illinois {
     }
 
     /// Lower end of the bracket.
-    pub(crate) fn lo(&self) -> f64 {
+    pub fn lo(&self) -> f64 {
         self.lo
     }
 
     /// Upper end of the bracket.
-    pub(crate) fn hi(&self) -> f64 {
+    pub fn hi(&self) -> f64 {
         self.hi
     }
 
     /// Width hi − lo of the bracket.
-    pub(crate) fn width(&self) -> f64 {
+    pub fn width(&self) -> f64 {
         self.hi - self.lo
     }
 
     /// The false-position point: where the chord through the two ends (with their current,
     /// possibly halved, values) crosses zero. Not safeguarded: it may fall outside the bracket or
     /// be NaN when both values are equal.
-    pub(crate) fn secant(&self) -> f64 {
+    pub fn secant(&self) -> f64 {
         self.hi - self.f_hi * (self.hi - self.lo) / (self.f_hi - self.f_lo)
     }
 
     /// Replace the end on the same side of the root as x by (x, fx): the end where f > 0 if
     /// fx > 0, else the other. When the same end is replaced twice in a row, the value at the
     /// other end is halved.
-    pub(crate) fn update(&mut self, x: f64, fx: f64) {
+    pub fn update(&mut self, x: f64, fx: f64) {
         if (fx > 0.0) == self.rising {
             self.hi = x;
             self.f_hi = fx;

@@ -178,15 +178,10 @@ impl<'a> Inverse<'a> {
         if !(load >= self.values.0 && load <= self.values.1) {
             return None;
         }
-        let (mut a, mut b) = self.range;
-        for _ in 0..60 {
-            let m = 0.5 * (a + b);
-            if self.index.load(self.at.0, self.at.1, m) < load {
-                a = m;
-            } else {
-                b = m;
-            }
-        }
+        // 60 halvings (no tolerance): the bracket shrinks to the last bits of the range.
+        let (a, b) = xwind_solver::roots::bisect(self.range.0, self.range.1, 60, 0.0, |m| {
+            self.index.load(self.at.0, self.at.1, m) < load
+        });
         Some(0.5 * (a + b))
     }
 }
