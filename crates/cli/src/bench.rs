@@ -111,6 +111,6 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         "ballasted_near_b_d": near,
         "sweep": sweep,
     });
-    println!("{}", serde_json::to_string(&v)?);
+    outln!("{}", serde_json::to_string(&v)?);
     Ok(())
 }

@@ -15,11 +15,11 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let _lock = crate::results_dir::lock(&a.dir)?;
     let c = Comparison::from_boundaries(&b);
     let md = c.to_markdown();
-    println!("{md}");
+    outln!("{md}");
     std::fs::write(a.dir.join("compare.md"), &md).context("writing compare.md")?;
     std::fs::write(a.dir.join("compare.json"), c.to_json() + "\n")
         .context("writing compare.json")?;
     crate::plot_cmd::draw_comparison(&a.dir, &c)?;
-    println!("wrote {}/compare.md and compare.json", a.dir.display());
+    outln!("wrote {}/compare.md and compare.json", a.dir.display());
     Ok(())
 }

@@ -3,6 +3,15 @@
 //! `main` parses arguments and hands over to [`run`]; errors are printed as one line and give exit
 //! code 2 for bad input, 1 for other failures.
 
+/// `println!` that ends the program quietly when standard output has been closed (`xwind … |
+/// head`): the reader has gone, and everything computed so far is already on disk. Any other
+/// write error is one line and exit code 1 (no panic).
+macro_rules! outln {
+    ($($arg:tt)*) => {
+        $crate::stdout_line(format_args!($($arg)*))
+    };
+}
+
 mod args;
 mod bench;
 mod compare_cmd;
@@ -27,7 +36,7 @@ fn main() -> ExitCode {
         Err(e) => {
             use clap::error::ErrorKind;
             if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) {
-                print!("{e}");
+                outln!("{}", e.to_string().trim_end_matches('\n'));
                 return ExitCode::SUCCESS;
             }
             // One line: clap's first line without its "error: " prefix.
@@ -44,6 +53,19 @@ fn main() -> ExitCode {
             eprintln!("xwind: {}", one_line(&e));
             ExitCode::from(if bad { 2 } else { 1 })
         }
+    }
+}
+
+/// Write one line to standard output (see [`outln`]).
+pub(crate) fn stdout_line(args: std::fmt::Arguments) {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    if let Err(e) = out.write_fmt(args).and_then(|()| out.write_all(b"\n")) {
+        if e.kind() == std::io::ErrorKind::BrokenPipe {
+            std::process::exit(0);
+        }
+        eprintln!("xwind: writing to standard output: {e}");
+        std::process::exit(1);
     }
 }
 

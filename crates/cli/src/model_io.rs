@@ -121,6 +121,6 @@ pub fn show(a: ModelShowArgs) -> anyhow::Result<()> {
     let model = load_model(a.model.as_deref())?;
     check_model(&model, a.model.as_deref())?;
     let text = serde_json::to_string_pretty(&model.to_file()).context("serialising the model")?;
-    println!("{text}");
+    outln!("{text}");
     Ok(())
 }

@@ -25,12 +25,12 @@ fn fmt_opt(v: Option<f64>, digits: usize) -> String {
 /// A terminal table of the summary.
 pub fn print_summary(s: &Summary) {
     let sc = &s.scenario;
-    println!(
+    outln!(
         "xwind simulate: V_T = {} km/h, U = {} m/s, α_w = {}°, {} track, {} s after wind entry at {} s",
         sc.vehicle_speed_kmh, sc.wind_speed_ms, sc.attack_angle_deg, s.track, sc.duration_s, sc.wind_entry_s
     );
     if s.aero.estimate {
-        println!(
+        outln!(
             "  NOTE: aerodynamic coefficients '{}' are an ESTIMATE, not measured data.",
             s.aero.name
         );
@@ -45,9 +45,9 @@ pub fn print_summary(s: &Summary) {
         }
         RunStatus::Diverged { at_s, reason } => format!("DIVERGED at {at_s:.3} s: {reason}"),
     };
-    println!("  outcome: {outcome}");
+    outln!("  outcome: {outcome}");
     let p0 = &s.static_loads.wheel_load_n;
-    println!(
+    outln!(
         "  static wheel loads P0: {} kN (weight share {:.2} kN)",
         p0.iter()
             .map(|p| format!("{:.2}", p / 1e3))
@@ -55,9 +55,13 @@ pub fn print_summary(s: &Summary) {
             .join(" "),
         s.static_loads.weight_share_n / 1e3
     );
-    println!(
+    outln!(
         "  {:<17} {:>10} {:>18} {:>5} {:>8}  where",
-        "criterion", "value", "limit", "unit", "at_s"
+        "criterion",
+        "value",
+        "limit",
+        "unit",
+        "at_s"
     );
     for criterion in Criterion::ALL {
         let Some(c) = s.criterion(criterion) else {
@@ -72,7 +76,7 @@ pub fn print_summary(s: &Summary) {
             Limit::Band([a, b]) => format!("{a:.3}…{b:.3}"),
             Limit::None => "—".into(),
         };
-        println!(
+        outln!(
             "  {:<17} {:>10} {:>18} {:>5} {:>8}  {}{}",
             criterion.key(),
             value,
@@ -83,14 +87,16 @@ pub fn print_summary(s: &Summary) {
             if c.exceeded { "  EXCEEDED" } else { "" }
         );
     }
-    println!(
+    outln!(
         "  peaks: car body roll {:.3}°, lateral {:.2} mm, max normal force {:.1} kN",
         s.peaks.carbody_roll_deg,
         s.peaks.carbody_lateral_mm,
         s.peaks.max_normal_force_n / 1e3
     );
-    println!(
+    outln!(
         "  run: {} steps, {:.2} s wall, {:.1}× real time",
-        s.run.steps, s.run.wall_s, s.run.real_time_factor
+        s.run.steps,
+        s.run.wall_s,
+        s.run.real_time_factor
     );
 }

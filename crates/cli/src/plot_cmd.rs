@@ -21,7 +21,7 @@ fn plot_error(dir: &Path, e: PlotError) -> anyhow::Error {
 pub fn draw(dir: &Path) -> anyhow::Result<()> {
     let files = xwind_plot::plot_dir(dir).map_err(|e| plot_error(dir, e))?;
     for f in &files {
-        println!("  figure {}", f.display());
+        outln!("  figure {}", f.display());
     }
     Ok(())
 }
@@ -30,7 +30,7 @@ pub fn draw(dir: &Path) -> anyhow::Result<()> {
 pub fn draw_comparison(dir: &Path, c: &Comparison) -> anyhow::Result<()> {
     let files = xwind_plot::comparison_chart(c, dir).map_err(|e| plot_error(dir, e))?;
     for f in &files {
-        println!("  figure {}", f.display());
+        outln!("  figure {}", f.display());
     }
     Ok(())
 }
@@ -42,7 +42,7 @@ pub fn run(a: PlotArgs) -> anyhow::Result<()> {
             return Err(BadInput(format!("{}: not a directory", dir.display())).into());
         }
         let _lock = crate::results_dir::lock(dir)?;
-        println!("{}:", dir.display());
+        outln!("{}:", dir.display());
         draw(dir)?;
     }
     Ok(())

@@ -71,7 +71,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
     crate::results_dir::check_out_dir(&out)?;
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let model = Model::default_model();
-    println!("§4.1 time histories (Figs. 6–9): 300 km/h, α_w = 90°, U = 12, 16, 20, 24 m/s");
+    outln!("§4.1 time histories (Figs. 6–9): 300 km/h, α_w = 90°, U = 12, 16, 20, 24 m/s");
     let mut runs = Vec::new();
     let hist_dir = out.join("fig6-9");
     for u in SECTION_41_WINDS_MS {
@@ -92,7 +92,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
             write_history_csv(&d.join("history.csv"), h)?;
         }
         write_json(&d.join("summary.json"), &o.summary)?;
-        println!(
+        outln!(
             "  U = {u} m/s: max ΔV/V {:.3}, Z_up {:.2} mm, roll {:.2}°, lateral {:.1} mm, {}",
             o.summary.criteria[Criterion::Unloading.key()]
                 .value
@@ -123,7 +123,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
         }
         let spec = SweepSpec::from_file(file, None)
             .map_err(|e| anyhow::anyhow!("built-in {name}.json: {e}"))?;
-        println!("\n{}: {}", name, spec.description);
+        outln!("\n{}: {}", name, spec.description);
         let dir = out.join(name);
         let src = PathBuf::from(format!("sweeps/{name}.json (built in)"));
         let report =
@@ -146,7 +146,7 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
     let md = findings::markdown(&f, a.quick, model.aero.estimate);
     std::fs::write(out.join("FINDINGS.md"), &md)?;
     write_json(&out.join("findings.json"), &f)?;
-    println!("\n{md}");
-    println!("wrote {}", out.display());
+    outln!("\n{md}");
+    outln!("wrote {}", out.display());
     Ok(())
 }

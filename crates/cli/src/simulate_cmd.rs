@@ -49,11 +49,11 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         write_json(&dir.join("summary.json"), &outcome.summary)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string(&outcome.summary)?);
+        outln!("{}", serde_json::to_string(&outcome.summary)?);
     } else {
         print_summary(&outcome.summary);
         if let Some(dir) = &a.out {
-            println!("  wrote {}/history.csv and summary.json", dir.display());
+            outln!("  wrote {}/history.csv and summary.json", dir.display());
         }
     }
     Ok(())

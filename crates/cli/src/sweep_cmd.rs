@@ -145,7 +145,7 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
     let b = match &r.output {
         SweepOutput::Boundaries(b) => b,
         SweepOutput::Study(s) => {
-            println!(
+            outln!(
                 "study '{}': {} runs ({} completed, {} derailed, {} diverged), {} run now, {} reused from the journal",
                 spec.name,
                 s.totals.runs,
@@ -156,25 +156,29 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
                 r.simulations_reused
             );
             if r.manifest.aero_estimate {
-                println!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");
+                outln!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");
             }
-            println!("  wrote {}", out.display());
+            outln!("  wrote {}", out.display());
             return;
         }
     };
-    println!(
+    outln!(
         "sweep '{}': {} grid points, {} simulations run, {} reused from the journal",
         spec.name,
         b.points.len(),
         r.simulations_run,
         r.simulations_reused
     );
-    println!(
+    outln!(
         "  {:>8} {:>8} {:>8} {:>8} {:>6}",
-        "V_T km/h", "α_w °", "B_W m/s", "B_D m/s", "runs"
+        "V_T km/h",
+        "α_w °",
+        "B_W m/s",
+        "B_D m/s",
+        "runs"
     );
     for p in &b.points {
-        println!(
+        outln!(
             "  {:>8} {:>8} {:>8} {:>8} {:>6}",
             p.vehicle_speed_kmh,
             p.attack_angle_deg,
@@ -183,7 +187,7 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
             p.runs
         );
     }
-    println!(
+    outln!(
         "  simulations per grid point: mean {:.1}, max {}; {} stopped early (every criterion they \
          could still inform exceeded)",
         b.totals.simulations_per_point_mean,
@@ -191,9 +195,9 @@ fn print_report(spec: &SweepSpec, r: &SweepReport, out: &Path) {
         b.totals.stopped_runs
     );
     if r.manifest.aero_estimate {
-        println!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");
+        outln!("  NOTE: aerodynamic coefficients are an ESTIMATE, not measured data.");
     }
-    println!("  wrote {}", out.display());
+    outln!("  wrote {}", out.display());
 }
 
 /// A sweep error for the user: bad input (exit 2) when it is about the user's files or folder.

@@ -391,3 +391,22 @@ fn model_show_round_trips_through_model_file() {
         "P0 {p0} → {p1}"
     );
 }
+
+/// `xwind … | head`: a reader that closes the pipe early ends the program quietly (exit 0, no
+/// panic), as for any Unix filter.
+#[test]
+fn a_closed_stdout_is_no_panic() {
+    for args in [&["model", "show"][..], &["--help"][..]] {
+        let mut child = xwind()
+            .args(args)
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap();
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert!(out.status.success(), "{args:?}: {:?} {err}", out.status);
+    }
+}
