@@ -84,7 +84,7 @@ pub struct SweepArgs {
     /// Do not draw the figures at the end.
     #[arg(long)]
     pub no_plot: bool,
-    /// No progress bars (for logs and scripts).
+    /// No progress at all (without it: bars on a terminal, plain lines in a log file).
     #[arg(long)]
     pub quiet: bool,
 }

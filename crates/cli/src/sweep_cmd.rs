@@ -1,8 +1,10 @@
 //! `xwind sweep`: read and validate the sweep file, check every grid speed against the model before
 //! any run, then run (or resume) the sweep with progress bars and draw the figures.
 
+use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::time::Duration;
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
 
 use indicatif::{MultiProgress, ProgressBar, ProgressDrawTarget, ProgressStyle};
 use xwind_solver::{Options, Scenario};
@@ -59,15 +61,84 @@ fn preflight(spec: &SweepSpec, path: &Path) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Progress bars: grid points (with ETA) and a simulation counter.
+/// Progress bars: grid points (with ETA) and a simulation counter; in a batch log (stderr not a
+/// terminal, where the bars hide themselves) plain progress lines instead ([`LogLines`]).
 struct Bars {
     points: ProgressBar,
     sims: ProgressBar,
+    log: Option<LogLines>,
+}
+
+/// Plain progress lines for batch logs (a Slurm task's output file): one line every
+/// [`LogLines::EVERY`] or every twentieth of the grid points, whichever comes first, and at the end.
+struct LogLines {
+    start: Instant,
+    last: Mutex<Instant>,
+    points_step: usize,
+}
+
+impl LogLines {
+    /// Longest time between two lines.
+    const EVERY: Duration = Duration::from_secs(60);
+
+    fn new(points_total: usize) -> LogLines {
+        let now = Instant::now();
+        LogLines {
+            start: now,
+            last: Mutex::new(now),
+            points_step: (points_total / 20).max(1),
+        }
+    }
+
+    /// A line, if one is due after a finished point.
+    fn point_finished(&self, p: Progress) {
+        let now = Instant::now();
+        let mut last = self.last.lock().unwrap_or_else(|e| e.into_inner());
+        let due = p.points_done == p.points_total
+            || p.points_done.is_multiple_of(self.points_step)
+            || now.duration_since(*last) >= Self::EVERY;
+        if !due {
+            return;
+        }
+        *last = now;
+        let elapsed = now.duration_since(self.start).as_secs_f64();
+        let left = if p.points_done > 0 && p.points_done < p.points_total {
+            let per_point = elapsed / p.points_done as f64;
+            format!(
+                ", about {} left",
+                clock(per_point * (p.points_total - p.points_done) as f64)
+            )
+        } else {
+            String::new()
+        };
+        eprintln!(
+            "xwind: progress: {}/{} grid points, {} runs ({} from the journal), elapsed {}{left}",
+            p.points_done,
+            p.points_total,
+            p.simulations_run + p.simulations_reused,
+            p.simulations_reused,
+            clock(elapsed),
+        );
+    }
+}
+
+/// A duration in s as `1h02m03s`, `2m03s` or `3s`.
+fn clock(s: f64) -> String {
+    let s = s.max(0.0).round() as u64;
+    let (h, m, s) = (s / 3600, s / 60 % 60, s % 60);
+    if h > 0 {
+        format!("{h}h{m:02}m{s:02}s")
+    } else if m > 0 {
+        format!("{m}m{s:02}s")
+    } else {
+        format!("{s}s")
+    }
 }
 
 impl Bars {
     fn new(total: usize, simulations: Option<usize>, quiet: bool) -> Bars {
-        let multi = MultiProgress::with_draw_target(if quiet {
+        let plain = !quiet && !std::io::stderr().is_terminal();
+        let multi = MultiProgress::with_draw_target(if quiet || plain {
             ProgressDrawTarget::hidden()
         } else {
             ProgressDrawTarget::stderr()
@@ -101,7 +172,11 @@ impl Bars {
             }
         };
         sims.enable_steady_tick(Duration::from_millis(500));
-        Bars { points, sims }
+        Bars {
+            points,
+            sims,
+            log: plain.then(|| LogLines::new(total)),
+        }
     }
 }
 
@@ -134,6 +209,9 @@ impl Observer for Bars {
 
     fn point_finished(&self, _point: &GridPoint, _r: &PointBoundaries, p: Progress) {
         self.points.set_position(p.points_done as u64);
+        if let Some(log) = &self.log {
+            log.point_finished(p);
+        }
     }
 }
 

@@ -277,21 +277,28 @@ fn journal_records(dir: &Path) -> usize {
 fn sweep_resumes_after_a_kill_and_matches_an_uninterrupted_run_across_thread_counts() {
     let quick = workspace().join("sweeps/quick.json");
     let a = tempdir("sweep-a");
-    let status = xwind()
+    // Not --quiet, stderr not a terminal (a batch log): plain progress lines instead of bars.
+    let out = xwind()
         .args([
             "sweep",
             quick.to_str().unwrap(),
             "--jobs",
             "2",
-            "--quiet",
             "--no-plot",
             "--out",
         ])
         .arg(&a)
         .stdout(Stdio::null())
-        .status()
+        .output()
         .unwrap();
-    assert!(status.success());
+    assert!(out.status.success());
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        log.contains("xwind: progress: 1/4 grid points")
+            && log.contains("xwind: progress: 4/4 grid points")
+            && log.contains("elapsed"),
+        "{log}"
+    );
     let full = std::fs::read(a.join("boundaries.json")).unwrap();
 
     // One thread, killed part way through, then resumed by running the same command again.
@@ -341,6 +348,11 @@ fn sweep_resumes_after_a_kill_and_matches_an_uninterrupted_run_across_thread_cou
     );
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("reused from the journal"), "{stdout}");
+    let log = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !log.contains("progress:"),
+        "--quiet prints no progress: {log}"
+    );
     assert_eq!(
         std::fs::read(b.join("boundaries.json")).unwrap(),
         full,
