@@ -73,7 +73,8 @@ impl RunData {
 
     /// Time column, s.
     pub(crate) fn time(&self) -> Vec<f64> {
-        self.series("time_s").unwrap_or_default()
+        self.series(xwind_solver::channels::TIME)
+            .unwrap_or_default()
     }
 
     /// `L` or `R`: the windward side (wind from the right for attack angles in (180°, 360°)).

@@ -5,6 +5,7 @@
 //! derailment or divergence are marked.
 
 use std::path::{Path, PathBuf};
+use xwind_solver::channels;
 
 use plotters::style::{Color, RGBColor};
 
@@ -263,20 +264,21 @@ pub fn fig6_carbody(
     common: &str,
     out_dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let cols = ["carbody_roll_deg".to_string(), "carbody_y_mm".to_string()];
+    let carbody = |q: &str| channels::body_column("carbody", q).expect("a body channel");
+    let cols = [carbody("roll"), carbody("y")];
     check_columns("Fig. 6", runs, &cols)?;
     let each = |c: &str| (0..runs.len()).map(|i| (i, c.to_string())).collect();
     let panels = [
         Panel {
             title: "(a) car-body roll angle".into(),
             y_label: "roll φ_{c} (deg)".into(),
-            series: each("carbody_roll_deg"),
+            series: each(&cols[0]),
             refs: vec![],
         },
         Panel {
             title: "(b) car-body lateral displacement".into(),
             y_label: "lateral Y_{c} (mm)".into(),
-            series: each("carbody_y_mm"),
+            series: each(&cols[1]),
             refs: vec![],
         },
     ];
@@ -295,12 +297,15 @@ pub fn fig6_carbody(
 }
 
 /// Per-run windward/leeward column of wheel `wheelset` (1-based) and quantity `q`.
+/// Column of wheel quantity `q` ([`channels::WHEEL_QUANTITIES`]) on the windward or leeward side
+/// of wheelset `wheelset` (1-based), for each run.
 fn wheel_cols(runs: &[RunData], wheelset: usize, q: &str, windward: bool) -> Vec<(usize, String)> {
     runs.iter()
         .enumerate()
         .map(|(i, r)| {
             let side = if windward { r.windward() } else { r.leeward() };
-            (i, format!("w{wheelset}{side}_{q}"))
+            let name = channels::wheel_column(wheelset, side, q).expect("a wheel channel");
+            (i, name)
         })
         .collect()
 }
@@ -326,8 +331,8 @@ pub fn fig7_normal_forces(
     common: &str,
     out_dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let ww = wheel_cols(runs, 1, "N_kN", true);
-    let lw = wheel_cols(runs, 1, "N_kN", false);
+    let ww = wheel_cols(runs, 1, "N", true);
+    let lw = wheel_cols(runs, 1, "N", false);
     let cols: Vec<String> = ww.iter().chain(&lw).map(|c| c.1.clone()).collect();
     check_columns("Fig. 7", runs, &cols)?;
     let panels = [
@@ -371,8 +376,8 @@ pub fn fig9_wheel_rise(
     common: &str,
     out_dir: &Path,
 ) -> Result<Vec<PathBuf>, PlotError> {
-    let ww = wheel_cols(runs, 1, "rise_mm", true);
-    let lw = wheel_cols(runs, 1, "rise_mm", false);
+    let ww = wheel_cols(runs, 1, "rise", true);
+    let lw = wheel_cols(runs, 1, "rise", false);
     let cols: Vec<String> = ww.iter().chain(&lw).map(|c| c.1.clone()).collect();
     check_columns("Fig. 9", runs, &cols)?;
     let limit = runs.iter().find_map(RunData::wheel_rise_limit_mm);

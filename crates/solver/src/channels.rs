@@ -159,16 +159,23 @@ pub fn column<F>(prefix: &str, quantity: &Quantity<F>) -> String {
     }
 }
 
-/// The prefix of wheel `side` (0 L, 1 R) of wheelset `w` (0-based): `w1L` … `w4R`.
-pub fn wheel(w: usize, side: usize) -> String {
-    format!("w{}{}", w + 1, if side == 0 { "L" } else { "R" })
+/// The prefix of wheel `side` (`L` or `R`) of wheelset `wheelset` (1-based): `w1L` … `w4R`.
+pub fn wheel(wheelset: usize, side: &str) -> String {
+    format!("w{wheelset}{side}")
 }
 
-/// The name of a wheel channel, e.g. `wheel_column(0, 0, "P")` = `w1L_P_kN`; `None` for an
-/// unknown quantity.
-pub fn wheel_column(w: usize, side: usize, quantity: &str) -> Option<String> {
+/// The name of a wheel channel, e.g. `wheel_column(1, "L", "P")` = `w1L_P_kN`; `None` for a
+/// quantity that is not one of [`WHEEL_QUANTITIES`].
+pub fn wheel_column(wheelset: usize, side: &str, quantity: &str) -> Option<String> {
     let q = WHEEL_QUANTITIES.iter().find(|q| q.name == quantity)?;
-    Some(column(&wheel(w, side), q))
+    Some(column(&wheel(wheelset, side), q))
+}
+
+/// The name of a body channel, e.g. `body_column("carbody", "roll")` = `carbody_roll_deg`;
+/// `None` for a quantity that is not one of [`BODY_QUANTITIES`].
+pub fn body_column(body: &str, quantity: &str) -> Option<String> {
+    let q = BODY_QUANTITIES.iter().find(|q| q.name == quantity)?;
+    Some(column(body, q))
 }
 
 /// Every channel as (name, unit), in column order.
@@ -177,8 +184,8 @@ pub fn channels() -> Vec<(String, &'static str)> {
     for body in BODIES {
         c.extend(BODY_QUANTITIES.iter().map(|q| (column(body, q), q.unit)));
     }
-    for w in 0..4 {
-        for side in 0..2 {
+    for w in 1..=4 {
+        for side in ["L", "R"] {
             let prefix = wheel(w, side);
             c.extend(
                 WHEEL_QUANTITIES
@@ -194,14 +201,6 @@ pub fn channels() -> Vec<(String, &'static str)> {
 /// The column names of a history, in order.
 pub fn history_columns() -> Vec<String> {
     channels().into_iter().map(|(name, _)| name).collect()
-}
-
-/// The unit of a channel; `None` for a name that is not one.
-pub fn unit_of(name: &str) -> Option<&'static str> {
-    channels()
-        .into_iter()
-        .find(|(n, _)| n == name)
-        .map(|(_, u)| u)
 }
 
 /// One history row at time `t` (s): coordinates `q`, wheel samples and static loads
@@ -301,12 +300,14 @@ mod tests {
         assert_eq!(c.len(), 1 + 7 * 5 + 8 * 6 + 6);
         let names: std::collections::BTreeSet<_> = c.iter().map(|(n, _)| n.as_str()).collect();
         assert_eq!(names.len(), c.len(), "duplicate column names");
+        let unit_of = |name: &str| c.iter().find(|(n, _)| n == name).map(|(_, u)| *u);
         assert_eq!(unit_of("carbody_roll_deg"), Some("deg"));
         assert_eq!(unit_of("w4R_P_kN"), Some("kN"));
         assert_eq!(unit_of("w1L_unloading"), Some("-"));
         assert_eq!(unit_of("aero_Mx_kNm"), Some("kNm"));
-        assert_eq!(wheel_column(1, 1, "N").as_deref(), Some("w2R_N_kN"));
-        assert_eq!(unit_of("nothing"), None);
+        assert_eq!(wheel_column(2, "R", "N").as_deref(), Some("w2R_N_kN"));
+        assert_eq!(body_column("carbody", "y").as_deref(), Some("carbody_y_mm"));
+        assert_eq!(wheel_column(1, "L", "nothing"), None);
     }
 
     #[test]

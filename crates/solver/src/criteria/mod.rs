@@ -208,11 +208,6 @@ impl CriteriaSet {
         CriteriaSet(self.0 | other.0)
     }
 
-    /// Whether `criterion` is in the set.
-    pub fn contains(self, criterion: Criterion) -> bool {
-        self.0 & (1 << criterion.index()) != 0
-    }
-
     /// Whether the set is empty.
     pub fn is_empty(self) -> bool {
         self.0 == 0
