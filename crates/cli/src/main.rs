@@ -3,9 +3,9 @@
 //! `main` parses arguments and hands over to [`run`]; errors are printed as one line and give exit
 //! code 2 for bad input, 1 for other failures.
 
-/// `println!` that ends the program quietly when standard output has been closed (`xwind … |
-/// head`): the reader has gone, and everything computed so far is already on disk. Any other
-/// write error is one line and exit code 1 (no panic).
+/// `println!` that never panics: once standard output has been closed (`xwind … | head`: the
+/// reader has gone) further output is dropped and the command finishes its work normally (locks
+/// released, files written); any other write error is reported once on stderr.
 macro_rules! outln {
     ($($arg:tt)*) => {
         $crate::stdout_line(format_args!($($arg)*))
@@ -56,16 +56,22 @@ fn main() -> ExitCode {
     }
 }
 
+/// Set once a write to standard output has failed: later lines are dropped.
+static STDOUT_GONE: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
 /// Write one line to standard output (see [`outln`]).
 pub(crate) fn stdout_line(args: std::fmt::Arguments) {
     use std::io::Write;
+    use std::sync::atomic::Ordering;
+    if STDOUT_GONE.load(Ordering::Relaxed) {
+        return;
+    }
     let mut out = std::io::stdout().lock();
     if let Err(e) = out.write_fmt(args).and_then(|()| out.write_all(b"\n")) {
-        if e.kind() == std::io::ErrorKind::BrokenPipe {
-            std::process::exit(0);
+        STDOUT_GONE.store(true, Ordering::Relaxed);
+        if e.kind() != std::io::ErrorKind::BrokenPipe {
+            eprintln!("xwind: writing to standard output: {e} (further output dropped)");
         }
-        eprintln!("xwind: writing to standard output: {e}");
-        std::process::exit(1);
     }
 }
 
