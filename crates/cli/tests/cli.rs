@@ -2,24 +2,13 @@
 //! giving one line and exit code 2, and `sweep` resuming after a kill with results byte-identical
 //! to an uninterrupted run whatever the thread count.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Stdio};
+mod common;
+
+use common::{ok, tempdir, workspace, xwind};
+
+use std::path::Path;
+use std::process::Stdio;
 use std::time::{Duration, Instant};
-
-fn xwind() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_xwind"))
-}
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("xwind-cli-test-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Run the binary, expect success, parse its stdout as one JSON object (returned with the text).
 fn json_of(args: &[&str]) -> (serde_json::Value, String) {
@@ -105,11 +94,7 @@ fn simulate_out_writes_history_and_summary_without_nan() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     let csv = std::fs::read_to_string(dir.join("history.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(
@@ -341,11 +326,7 @@ fn sweep_resumes_after_a_kill_and_matches_an_uninterrupted_run_across_thread_cou
         .arg(&b)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     let stdout = String::from_utf8_lossy(&out.stdout);
     assert!(stdout.contains("reused from the journal"), "{stdout}");
     let log = String::from_utf8_lossy(&out.stderr);

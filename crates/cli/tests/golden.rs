@@ -8,16 +8,11 @@
 //! (the whole SPEC §7 object except the wall-clock fields of `run`), and `boundaries.json` of
 //! `sweeps/quick.json`.
 
+mod common;
+
+use common::{ok, workspace, xwind};
+
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn xwind() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_xwind"))
-}
-
-fn workspace() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
-}
 
 fn golden(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -84,11 +79,7 @@ fn simulate(track: &str, wind: &str) {
         ])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     let text = String::from_utf8(out.stdout).unwrap();
     let masked = mask(&text, &["wall_s", "real_time_factor"]);
     check(
@@ -127,11 +118,7 @@ fn sweep_quick(dir: &Path) -> String {
         .args(["--no-plot", "--quiet"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     std::fs::read_to_string(dir.join("boundaries.json")).unwrap()
 }
 
@@ -187,11 +174,7 @@ fn rigid_35_ms_history_is_the_baseline() {
         .arg(&dir)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    ok(&out);
     let text = std::fs::read_to_string(dir.join("history.csv")).unwrap();
     let _ = std::fs::remove_dir_all(&dir);
     check("history_rigid_300kmh_90deg_35ms.csv", &text);

@@ -3,20 +3,13 @@
 //! configuration and checksummed, damage repaired without losing valid work, the last bad inputs
 //! refused, and a write that runs out of room leaving everything resumable.
 
+mod common;
+
+use common::{ok, stderr, tempdir, xwind};
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
-
-fn xwind() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_xwind"))
-}
-
-fn tempdir(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("xwind-integrity-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// A sweep of one grid point (two with `two_points`) on rigid track, 0.5 s, 2 m/s tolerance
 /// (≈ 14 runs a point), with `overrides` of the model.
@@ -47,14 +40,6 @@ fn sweep(file: &Path, out: &Path, extra: &[&str]) -> Output {
         .args(extra)
         .output()
         .unwrap()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).to_string()
-}
-
-fn ok(o: &Output) {
-    assert!(o.status.success(), "{}", stderr(o));
 }
 
 /// Exit code 2 and one line on stderr, returned.
