@@ -281,6 +281,11 @@ pub struct ReportArgs {
 pub struct CompareArgs {
     /// Results directory of a sweep (holding boundaries.json).
     pub dir: PathBuf,
+    /// A second sweep of the same grid to show beside the first (e.g. the same sweep with
+    /// `criteria.filter`): mean and smallest U_cr of both and their differences, printed and
+    /// written to `compare_against.md` in DIR.
+    #[arg(long)]
+    pub against: Option<PathBuf>,
 }
 
 /// Wind scenario on the command line.
@@ -349,6 +354,25 @@ impl From<TrackArg> for xwind_solver::TrackKind {
     }
 }
 
+/// Evaluation of the criteria on the command line (`criteria.filter.kind` of the model).
+#[derive(Debug, Clone, Copy, ValueEnum)]
+pub enum CriteriaFilterArg {
+    /// The paper's raw wheel forces of every step (default of the built-in model).
+    None,
+    /// 20 Hz low-pass of the wheel forces and a 2 m sliding mean of the L/V family (EN 14363
+    /// practice, recalled; the model file's `criteria.filter` sets other constants).
+    En14363,
+}
+
+impl From<CriteriaFilterArg> for xwind_solver::CriteriaFilterKind {
+    fn from(k: CriteriaFilterArg) -> Self {
+        match k {
+            CriteriaFilterArg::None => xwind_solver::CriteriaFilterKind::None,
+            CriteriaFilterArg::En14363 => xwind_solver::CriteriaFilterKind::En14363,
+        }
+    }
+}
+
 /// Channel naming on the command line.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ChannelNamesArg {
@@ -385,6 +409,10 @@ pub struct SimulateArgs {
     /// Model file (JSON, as printed by `xwind model show`).
     #[arg(long)]
     pub model: Option<PathBuf>,
+    /// Evaluation of the criteria (the model's `criteria.filter.kind`; default: the model's,
+    /// raw for the built-in model). Filtered runs report the raw criteria beside the filtered.
+    #[arg(long, value_enum)]
+    pub criteria_filter: Option<CriteriaFilterArg>,
     /// Wind scenario with its default constants (SPEC §3.7; default: the model's, steady for the
     /// built-in model). For a gust --wind-ms is the peak û. Constants: the model file's `wind`.
     #[arg(long, value_enum, conflicts_with = "wind_series")]

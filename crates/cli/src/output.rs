@@ -78,31 +78,55 @@ pub fn print_summary(s: &Summary) {
             .join(" "),
         s.static_loads.weight_share_n / 1e3
     );
+    if let Some(f) = &s.criteria_filter {
+        outln!(
+            "  {}: {}",
+            if f.recalled {
+                "NOTE (RECALLED)"
+            } else {
+                "NOTE"
+            },
+            f.note
+        );
+        outln!("  judged: the filtered values; raw: the paper's evaluation of the same run");
+    }
+    let raw = s.criteria_raw.as_ref();
+    // The raw column only for filtered runs (the paper's runs keep their table).
+    let raw_col = |v: &str| match raw {
+        Some(_) => format!(" {v:>12}"),
+        None => String::new(),
+    };
     outln!(
-        "  {:<17} {:>10} {:>18} {:>5} {:>8}  where",
+        "  {:<17} {:>10}{} {:>18} {:>5} {:>8}  where",
         "criterion",
-        "value",
+        if raw.is_some() { "judged" } else { "value" },
+        raw_col("raw"),
         "limit",
         "unit",
         "at_s"
     );
+    let show = |c: &xwind_solver::CriterionResult| match (c.min, c.max) {
+        (Some(a), Some(b)) => format!("{a:.2}…{b:.2}"),
+        _ => fmt_opt(c.value, 3),
+    };
     for criterion in Criterion::ALL {
         let Some(c) = s.criterion(criterion) else {
             continue;
         };
-        let value = match (c.min, c.max) {
-            (Some(a), Some(b)) => format!("{a:.2}…{b:.2}"),
-            _ => fmt_opt(c.value, 3),
-        };
+        let raw_value = raw
+            .and_then(|r| r.get(criterion.key()))
+            .map(show)
+            .unwrap_or_default();
         let limit = match c.limit {
             Limit::Upper(l) => format!("{l:.3}"),
             Limit::Band([a, b]) => format!("{a:.3}…{b:.3}"),
             Limit::None => "—".into(),
         };
         outln!(
-            "  {:<17} {:>10} {:>18} {:>5} {:>8}  {}{}",
+            "  {:<17} {:>10}{} {:>18} {:>5} {:>8}  {}{}",
             criterion.key(),
-            value,
+            show(c),
+            raw_col(&raw_value),
             limit,
             c.unit,
             fmt_opt(c.at_s, 3),
@@ -111,10 +135,13 @@ pub fn print_summary(s: &Summary) {
         );
     }
     outln!(
-        "  peaks: car body roll {:.3}°, lateral {:.2} mm, max normal force {:.1} kN",
+        "  peaks: car body roll {:.3}°, lateral {:.2} mm, max normal force {:.1} kN{}",
         s.peaks.carbody_roll_deg,
         s.peaks.carbody_lateral_mm,
-        s.peaks.max_normal_force_n / 1e3
+        s.peaks.max_normal_force_n / 1e3,
+        s.peaks
+            .max_normal_force_filtered_n
+            .map_or(String::new(), |n| format!(" ({:.1} kN filtered)", n / 1e3))
     );
     if let Some(st) = &s.steady {
         let level = |k: &str| st.quantities.get(k);

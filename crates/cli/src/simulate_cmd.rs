@@ -20,6 +20,9 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     if let Some(k) = a.wind_kind {
         model.wind = k.into();
     }
+    if let Some(k) = a.criteria_filter {
+        model.criteria.filter.kind = k.into();
+    }
     if let Some(seed) = a.seed {
         match &mut model.wind {
             xwind_solver::WindScenario::Turbulent(t) => t.seed = seed,

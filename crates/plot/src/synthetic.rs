@@ -179,6 +179,8 @@ pub fn run(vehicle_speed_kmh: f64, wind_speed_ms: f64, attack_angle_deg: f64) ->
             weight_share_n: P0_N,
         },
         criteria,
+        criteria_filter: None,
+        criteria_raw: None,
         derailment: DerailmentReport {
             derailed: derailed.is_some(),
             mode: derailed.map(|_| DerailmentMode::Overturned),
@@ -192,6 +194,7 @@ pub fn run(vehicle_speed_kmh: f64, wind_speed_ms: f64, attack_angle_deg: f64) ->
             carbody_roll_deg: peaks.0,
             carbody_lateral_mm: peaks.1,
             max_normal_force_n: peaks.2,
+            max_normal_force_filtered_n: None,
         },
         run: RunStats {
             steps: rows.len() as u64,

@@ -59,8 +59,8 @@ pub use aero::SteadyOverturning;
 // The running-gear filter's second-order section, also the plot crate's filtered overlay.
 pub use criteria::running_gear::Biquad;
 pub use criteria::{
-    CriteriaSet, Criterion, CriterionKind, LimitSource, StopWhen, CRITERIA, LMA_CONTACT_BAND_M,
-    LMA_WHEEL_RISE_M,
+    CriteriaFilter, CriteriaFilterKind, CriteriaSet, Criterion, CriterionKind, LimitSource,
+    StopWhen, CRITERIA, LMA_CONTACT_BAND_M, LMA_WHEEL_RISE_M,
 };
 pub use error::InputError;
 pub use model::{Model, ModelFile, OverturningRule, TrackKind};

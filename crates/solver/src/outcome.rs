@@ -178,6 +178,10 @@ pub struct Peaks {
     pub carbody_lateral_mm: f64,
     /// Largest wheel–rail normal force of any wheel, N.
     pub max_normal_force_n: f64,
+    /// The same of the low-pass filtered normal force, N, when the criteria are filtered
+    /// (`criteria.filter`; absent otherwise).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_normal_force_filtered_n: Option<f64>,
 }
 
 /// The steady state of a run (`crate::criteria::steady`, settled rule there).
@@ -251,8 +255,18 @@ pub struct Summary {
     /// Static equilibrium.
     #[serde(rename = "static")]
     pub static_loads: StaticReport,
-    /// Criteria by key (see [`CRITERIA`]).
+    /// Criteria by key (see [`CRITERIA`]): the ones the run is judged by — filtered when
+    /// `criteria_filter` is present (these decide the outcome of a sweep's search), else the
+    /// paper's raw evaluation.
     pub criteria: std::collections::BTreeMap<String, CriterionResult>,
+    /// The filter of the criteria, when the model chose one (`criteria.filter`; absent: raw).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub criteria_filter: Option<FilterNote>,
+    /// The paper's raw evaluation of the same run beside the filtered `criteria` (every key but
+    /// `derailment`; `wheel_rise` and `contact_position` are geometric and equal in both); absent
+    /// when the criteria are not filtered.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub criteria_raw: Option<std::collections::BTreeMap<String, CriterionResult>>,
     /// Derailment.
     pub derailment: DerailmentReport,
     /// Peaks.
@@ -272,6 +286,17 @@ pub struct Summary {
     /// The curve and its steady state, on a curved track (SPEC §3.8; absent on tangent track).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub curve: Option<CurveNote>,
+}
+
+/// The filter of a run's criteria (`criteria.filter`, `crate::criteria::filter`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+pub struct FilterNote {
+    /// The filter as the model gives it.
+    pub filter: crate::criteria::CriteriaFilter,
+    /// `true` when a constant is a recalled default, not verified against EN 14363.
+    pub recalled: bool,
+    /// A sentence for users (what is filtered, and the flag).
+    pub note: String,
 }
 
 /// A run on a curve: its geometry, which side is inner, and the steady curving state the run

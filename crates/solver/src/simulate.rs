@@ -38,6 +38,7 @@ fn prepare(
 ) -> Result<CoupledSystem, InputError> {
     scenario.validate()?;
     options.validate()?;
+    model.criteria.filter.check_step(options.dt_s)?;
     let (sys, limit) = build_checked(model, scenario)?;
     let dt_max = limit.dt_s();
     if options.dt_s > dt_max {
@@ -423,7 +424,14 @@ impl Run {
             }
         }
         let (criteria, derailment, peaks) = judge.report();
+        let criteria_raw = judge.report_raw();
         let steady = judge.steady();
+        let f = &model.criteria.filter;
+        let criteria_filter = f.note().map(|note| crate::outcome::FilterNote {
+            filter: *f,
+            recalled: !f.recalled_keys().is_empty(),
+            note,
+        });
         let simulated = st.t;
         let wind = (!model.wind.is_steady()).then(|| {
             let (mean_ms, peak_ms) = model.wind.mean_and_peak(scenario.wind_speed_ms);
@@ -455,6 +463,8 @@ impl Run {
                 weight_share_n: sys.vehicle.weight_share(),
             },
             criteria,
+            criteria_filter,
+            criteria_raw,
             derailment,
             peaks,
             steady,

@@ -139,6 +139,11 @@ pub struct Boundaries {
     /// The wind scenario when not `steady`: the critical speeds are of its reference speed.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind: Option<BoundaryWind>,
+    /// When the criteria were filtered (`criteria.filter` of the model): what was filtered, and
+    /// whether its constants are recalled; every U_cr is then of the filtered criteria (absent:
+    /// the paper's raw evaluation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub criteria_filter: Option<String>,
     /// The grid.
     pub grid: GridSection,
     /// The search range and tolerance.
@@ -338,6 +343,7 @@ impl Boundaries {
                     note: w.estimate_note(),
                 }
             }),
+            criteria_filter: spec.model.criteria.filter.note(),
             grid: spec.grid.clone(),
             wind_speed_ms: range.clone(),
             criteria: spec.criteria.clone(),

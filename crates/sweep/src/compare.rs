@@ -58,6 +58,10 @@ pub struct Comparison {
     pub u_max_ms: f64,
     /// `true` when the aerodynamic coefficients are an estimate.
     pub aero_estimate: bool,
+    /// The filter of the criteria when the sweep used one (`Boundaries::criteria_filter`; absent:
+    /// the paper's raw evaluation).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub criteria_filter: Option<String>,
     /// Rows, most conservative first.
     pub rows: Vec<ComparisonRow>,
     /// How points without a number are treated.
@@ -145,6 +149,7 @@ impl Comparison {
             points: b.points.len(),
             u_max_ms: u_max,
             aero_estimate: b.aero_estimate,
+            criteria_filter: b.criteria_filter.clone(),
             rows,
             note: format!(
                 "Mean U_cr counts points where a criterion is not reached below U_max as U_max = {u_max} m/s (shown as ≥: a lower bound) and points where it is not reached before the vehicle derails as B_D (surplus 0); unresolved points (diverged) are left out. The surplus U_cr,derailment − U_cr is taken only where both have a value."
@@ -191,8 +196,80 @@ impl Comparison {
         s.push('\n');
         s.push_str(&self.note);
         s.push('\n');
+        if let Some(f) = &self.criteria_filter {
+            s.push_str(&format!(
+                "\nFiltered criteria: every U_cr is of the {f}. The paper's evaluation is raw: \
+                 compare with the same sweep run without the filter (`xwind compare RAW_DIR \
+                 --against THIS_DIR` shows both).\n"
+            ));
+        }
         if self.aero_estimate {
             s.push_str("\nThe aerodynamic coefficients are an ESTIMATE (see manifest.json).\n");
+        }
+        s
+    }
+
+    /// Two sweeps of the same grid side by side (`xwind compare DIR --against OTHER`): each
+    /// criterion's mean and smallest U_cr in this one and the other, and the differences
+    /// (other − this) — `unloading` is B_W and `derailment` B_D; e.g. the paper's raw criteria
+    /// against the same sweep with `criteria.filter`. Rows in this sweep's order of
+    /// conservativeness.
+    pub fn side_by_side(&self, other: &Comparison) -> String {
+        let f = |x: Option<f64>| x.map_or(String::from("–"), |v| format!("{v:.2}"));
+        let mean = |r: Option<&ComparisonRow>| match r {
+            Some(r) if r.mean_is_lower_bound => r
+                .mean_u_cr_ms
+                .map_or(String::from("–"), |m| format!("≥ {m:.2}")),
+            Some(r) => f(r.mean_u_cr_ms),
+            None => String::from("–"),
+        };
+        let label = |c: &Comparison| match &c.criteria_filter {
+            Some(_) => format!("`{}` (filtered)", c.name),
+            None => format!("`{}` (raw)", c.name),
+        };
+        let mut s = format!(
+            "Criteria of {} beside {} — mean and smallest U_cr over the grid, m/s (Δ = second − first)\n\n",
+            label(self),
+            label(other)
+        );
+        s.push_str("| criterion | mean U_cr, first | mean U_cr, second | Δ mean | min U_cr, first | min U_cr, second | Δ min |\n");
+        s.push_str("|---|---:|---:|---:|---:|---:|---:|\n");
+        let diff = |a: Option<f64>, b: Option<f64>| match (a, b) {
+            (Some(a), Some(b)) => format!("{:+.2}", b - a),
+            _ => String::from("–"),
+        };
+        let mut keys: Vec<&str> = self.rows.iter().map(|r| r.criterion.as_str()).collect();
+        for r in &other.rows {
+            if !keys.contains(&r.criterion.as_str()) {
+                keys.push(&r.criterion);
+            }
+        }
+        for k in keys {
+            let a = self.rows.iter().find(|r| r.criterion == k);
+            let b = other.rows.iter().find(|r| r.criterion == k);
+            s.push_str(&format!(
+                "| {k} | {} | {} | {} | {} | {} | {} |\n",
+                mean(a),
+                mean(b),
+                diff(
+                    a.and_then(|r| r.mean_u_cr_ms),
+                    b.and_then(|r| r.mean_u_cr_ms)
+                ),
+                f(a.and_then(|r| r.min_u_cr_ms)),
+                f(b.and_then(|r| r.min_u_cr_ms)),
+                diff(a.and_then(|r| r.min_u_cr_ms), b.and_then(|r| r.min_u_cr_ms)),
+            ));
+        }
+        for c in [self, other] {
+            if let Some(n) = &c.criteria_filter {
+                s.push_str(&format!("\n`{}`: {n}.\n", c.name));
+            }
+        }
+        if self.points != other.points {
+            s.push_str(&format!(
+                "\nThe sweeps have different grids ({} and {} points): the means are not of the same points.\n",
+                self.points, other.points
+            ));
         }
         s
     }

@@ -165,6 +165,10 @@ pub struct Manifest {
     /// A sentence for readers when the wind scenario's constants are recalled defaults (a gust).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub wind_note: Option<String>,
+    /// A sentence for readers when the criteria are filtered (`criteria.filter`): what is
+    /// filtered, and whether its constants are recalled.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub criteria_filter_note: Option<String>,
     /// Where the inputs came from.
     pub sources: Sources,
     /// The resolved sweep.
@@ -233,6 +237,7 @@ impl Manifest {
             config_hash: spec.config_hash(),
             aero_estimate,
             wind_note: spec.model.wind.estimate_note(),
+            criteria_filter_note: spec.model.criteria.filter.note(),
             aero_note: aero_estimate.then(|| {
                 format!(
                     "The aerodynamic coefficients ('{aero_name}') are an ESTIMATE, not measured data: \

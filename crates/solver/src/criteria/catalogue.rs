@@ -261,8 +261,8 @@ pub(super) fn monitors(l: &CriteriaLimits, s: &MonitorSetup) -> Vec<Box<dyn Moni
     let p0_axle: Vec<f64> = s.p0.iter().map(|a| a[0] + a[1]).collect();
     let mean_axle = p0_axle.iter().sum::<f64>() / 4.0;
     vec![
-        Box::new(Nadal::new(l.nadal, thr, s.p0)),
-        Box::new(AxleSum::new(l.axle_sum, thr, s.p0)),
+        Box::new(Nadal::new(l.nadal, thr, s.p0, s.ratio_window)),
+        Box::new(AxleSum::new(l.axle_sum, thr, s.p0, s.ratio_window)),
         Box::new(LvDuration::new(
             l.lv_duration_level,
             l.lv_time_s,
@@ -272,7 +272,7 @@ pub(super) fn monitors(l: &CriteriaLimits, s: &MonitorSetup) -> Vec<Box<dyn Moni
             s.speed,
             s.dt,
         )),
-        Box::new(BogieSide::new(l.bogie_side, thr, s.p0)),
+        Box::new(BogieSide::new(l.bogie_side, thr, s.p0, s.ratio_window)),
         Box::new(Prudhomme::new(
             (l.prudhomme_constant_kn + mean_axle / 1000.0 / l.prudhomme_axle_load_divisor) * 1000.0,
             l.prudhomme_window_m,

@@ -2,10 +2,16 @@
 //! criterion, the derailment detector (with the point-of-no-return test of the vehicle rocking
 //! about its leeward rail), the motion peaks, the steady state, and the report of them all (the
 //! `derailment` entry included). The run loop only feeds it.
+//!
+//! Under `criteria.filter` (`super::filter`) the monitors judge the filtered wheel forces (the
+//! criteria of the report, of the early stop and of the sweeps) and a second set judges the raw
+//! ones beside them ([`Judge::report_raw`]); the derailment detector, the motion peaks and the
+//! steady block always read the raw state.
 
 use std::collections::BTreeMap;
 
 use super::derailment::{DerailmentDetector, DerailmentEvent, DetectorLimits};
+use super::filter::{SlidingMean, WheelForceFilter};
 use super::limits::GeometryLimits;
 use super::steady::SteadyTracker;
 use super::tipping::vehicle_on_leeward_rail;
@@ -55,6 +61,11 @@ pub struct Judge {
     samples: [[WheelSample; 2]; 4],
     rise: [[f64; 2]; 4],
     monitors: Monitors,
+    /// The low-pass of the wheel forces, its output, and the raw monitors (filtered runs only).
+    filter: Option<WheelForceFilter>,
+    filtered: [[WheelSample; 2]; 4],
+    raw: Option<Monitors>,
+    max_normal_filtered: f64,
     detector: DerailmentDetector,
     bodies: [BodyFrame; N_BODIES],
     e0: f64,
@@ -71,18 +82,32 @@ impl Judge {
     pub fn new(model: &Model, s: &JudgeSetup) -> Judge {
         let lma = model.contact.wheel_profile.name() == "LMA";
         let limits = GeometryLimits::resolve(&model.criteria, s.wheel, lma);
-        let monitors = Monitors::new(
-            &model.criteria,
-            &MonitorSetup {
-                p0: s.p0,
-                speed: s.speed,
-                dt: s.dt,
-                windward: s.windward,
-                wheel_rise_limit: limits.wheel_rise_m,
-                contact_band: limits.contact_band_m,
-                geometry_note: limits.note,
-            },
-        );
+        let raw_setup = MonitorSetup {
+            p0: s.p0,
+            speed: s.speed,
+            dt: s.dt,
+            windward: s.windward,
+            wheel_rise_limit: limits.wheel_rise_m,
+            contact_band: limits.contact_band_m,
+            geometry_note: limits.note,
+            ratio_window: None,
+            filter_note: None,
+        };
+        let f = &model.criteria.filter;
+        let (monitors, raw, filter) = if f.is_active() {
+            let setup = MonitorSetup {
+                ratio_window: SlidingMean::samples(f.window_m, s.speed, s.dt),
+                filter_note: f.note(),
+                ..raw_setup.clone()
+            };
+            (
+                Monitors::new(&model.criteria, &setup),
+                Some(Monitors::new(&model.criteria, &raw_setup)),
+                Some(WheelForceFilter::new(f, s.dt)),
+            )
+        } else {
+            (Monitors::new(&model.criteria, &raw_setup), None, None)
+        };
         let h_c = model.vehicle.carbody.cog_height_m;
         let tipping = model.derailment.tipping_roll_deg.map_or(
             (s.rolling_circle_half_spacing_m / h_c).atan(),
@@ -106,6 +131,10 @@ impl Judge {
             samples: [[WheelSample::default(); 2]; 4],
             rise: [[0.0; 2]; 4],
             monitors,
+            filter,
+            filtered: [[WheelSample::default(); 2]; 4],
+            raw,
+            max_normal_filtered: 0.0,
             detector,
             bodies: *s.bodies,
             e0: s.rolling_circle_half_spacing_m,
@@ -158,13 +187,29 @@ impl Judge {
     ) -> bool {
         let car_roll = q[ix(0, dof::ROLL)];
         let car_lat = q[ix(0, dof::Y)];
+        // The filter runs from the first step (the static state), so that it has settled when
+        // the criteria start at the wind entry.
+        if let Some(f) = self.filter.as_mut() {
+            f.step(&self.samples, &mut self.filtered);
+        }
         if t >= self.from_s - 1e-12 {
             self.steady
                 .observe(t, &self.samples, &self.p0, self.windward, car_roll, car_lat);
-            self.monitors.observe(&Sample {
-                t,
-                wheels: &self.samples,
-            });
+            let judged = if self.filter.is_some() {
+                &self.filtered
+            } else {
+                &self.samples
+            };
+            self.monitors.observe(&Sample { t, wheels: judged });
+            if let Some(raw) = self.raw.as_mut() {
+                raw.observe(&Sample {
+                    t,
+                    wheels: &self.samples,
+                });
+                for w in self.filtered.iter().flatten() {
+                    self.max_normal_filtered = self.max_normal_filtered.max(w.normal);
+                }
+            }
             if car_roll.abs() > self.peak_roll.abs() {
                 self.peak_roll = car_roll;
             }
@@ -188,6 +233,12 @@ impl Judge {
         }
         self.detector
             .observe(t, contacts, &self.rise, car_roll, &rocking)
+    }
+
+    /// The raw criteria by key beside the filtered ones of [`Self::report`] (`None` when the
+    /// criteria are not filtered: the report's are the raw ones). No `derailment` entry.
+    pub fn report_raw(&self) -> Option<BTreeMap<String, CriterionResult>> {
+        self.raw.as_ref().map(Monitors::report)
     }
 
     /// The steady block (see [`SteadyTracker::report`]).
@@ -241,6 +292,7 @@ impl Judge {
             carbody_roll_deg: self.peak_roll.to_degrees(),
             carbody_lateral_mm: self.peak_lat * 1000.0,
             max_normal_force_n: self.max_normal,
+            max_normal_force_filtered_n: self.filter.is_some().then_some(self.max_normal_filtered),
         };
         (criteria, derailment, peaks)
     }

@@ -24,6 +24,7 @@ mod catalogue;
 pub(crate) mod derailment;
 mod duration;
 pub mod extreme;
+pub mod filter;
 mod geometry;
 mod judge;
 mod limits;
@@ -41,6 +42,7 @@ use crate::outcome::CriterionResult;
 pub use catalogue::{Criterion, CriterionKind, LimitSource, Monitor, CRITERIA};
 pub use derailment::DerailmentEvent;
 pub use duration::LvDuration;
+pub use filter::{CriteriaFilter, CriteriaFilterKind, LowPass, SlidingMean, WheelForceFilter};
 pub use geometry::{ContactPosition, WheelRise};
 pub use judge::{Judge, JudgeSetup};
 pub use limits::{GeometryLimits, LMA_CONTACT_BAND_M, LMA_WHEEL_RISE_M};
@@ -142,6 +144,11 @@ pub struct MonitorSetup {
     pub contact_band: [f64; 2],
     /// Note on how the geometric limits were obtained.
     pub geometry_note: Option<String>,
+    /// Sliding-mean window of the L/V family in samples (`None`: instant by instant, the
+    /// paper's evaluation; `criteria.filter`).
+    pub ratio_window: Option<usize>,
+    /// Note added to every force criterion's report when the samples it sees are filtered.
+    pub filter_note: Option<String>,
 }
 
 /// The monitors of every criterion of [`Criterion::ALL`] but `derailment` (see
@@ -149,6 +156,7 @@ pub struct MonitorSetup {
 #[derive(Debug, Clone)]
 pub struct Monitors {
     monitors: Vec<Box<dyn Monitor>>,
+    filter_note: Option<String>,
 }
 
 impl Monitors {
@@ -156,6 +164,7 @@ impl Monitors {
     pub fn new(l: &crate::model::CriteriaLimits, s: &MonitorSetup) -> Monitors {
         Monitors {
             monitors: catalogue::monitors(l, s),
+            filter_note: s.filter_note.clone(),
         }
     }
 
@@ -178,7 +187,17 @@ impl Monitors {
     pub fn report(&self) -> BTreeMap<String, CriterionResult> {
         let mut m = BTreeMap::new();
         for monitor in &self.monitors {
-            monitor.report(&mut |c, r| {
+            monitor.report(&mut |c, mut r| {
+                if let Some(f) = self
+                    .filter_note
+                    .as_ref()
+                    .filter(|_| CriteriaFilter::applies_to(c))
+                {
+                    r.note = Some(match r.note.take() {
+                        Some(n) => format!("{n}; {f}"),
+                        None => f.clone(),
+                    });
+                }
                 m.insert(c.key().to_string(), r);
             });
         }

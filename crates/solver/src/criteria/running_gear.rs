@@ -87,8 +87,14 @@ pub struct Biquad {
 impl Biquad {
     /// Butterworth low-pass at `fc` Hz for the sample interval `dt` s (bilinear, pre-warped).
     pub fn butterworth(fc: f64, dt: f64) -> Biquad {
+        Biquad::low_pass(fc, std::f64::consts::FRAC_1_SQRT_2, dt)
+    }
+
+    /// Second-order low-pass section of quality factor `q` at `fc` Hz for the sample interval
+    /// `dt` s (bilinear, pre-warped; `q` = 1/√2 is the Butterworth section, the sections of a
+    /// higher-order Butterworth filter have the `q` of [`crate::criteria::LowPass`]).
+    pub fn low_pass(fc: f64, q: f64, dt: f64) -> Biquad {
         let k = (std::f64::consts::PI * fc * dt).tan();
-        let q = std::f64::consts::FRAC_1_SQRT_2;
         let norm = 1.0 / (1.0 + k / q + k * k);
         let b0 = k * k * norm;
         Biquad {

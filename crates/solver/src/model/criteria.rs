@@ -3,7 +3,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::criteria::RunningGearFilter;
+use crate::criteria::{CriteriaFilter, RunningGearFilter};
 use crate::error::Checker;
 
 /// Limits of the safety criteria. `None` for `wheel_rise_mm` / `contact_position_mm` means "derive
@@ -51,6 +51,13 @@ pub struct CriteriaLimits {
     /// Its filter (default: 2nd-order Butterworth at 2 Hz, recalled; not written when default).
     #[serde(default, skip_serializing_if = "RunningGearFilter::is_default")]
     pub running_gear_filter: RunningGearFilter,
+    /// How the criteria read the wheel forces: `{"kind": "none"}` (default: the paper's raw
+    /// evaluation of every step; not written, so that model files and hashes stay) or
+    /// `{"kind": "en14363"}` (20 Hz low-pass of the wheel forces and a 2 m sliding mean of the
+    /// L/V family, recalled and flagged; `criteria::filter`). The run's summary then gives the
+    /// filtered criteria in `criteria` and the raw ones in `criteria_raw`.
+    #[serde(default, skip_serializing_if = "CriteriaFilter::is_default")]
+    pub filter: CriteriaFilter,
 }
 
 /// Default EN 14067-6 running-gear unloading limit (0.9: certain, `reference/en14067_6.md` §2).
@@ -109,6 +116,7 @@ impl CriteriaLimits {
             lo,
             hi,
         );
+        self.filter.check(c);
     }
 }
 

@@ -118,6 +118,7 @@ fn comparison(rows: Vec<ComparisonRow>) -> Comparison {
         points: 1,
         u_max_ms: 60.0,
         aero_estimate: true,
+        criteria_filter: None,
         rows,
         note: String::new(),
     }

@@ -69,6 +69,17 @@ pub(super) fn resolve_model(
     }
     let mut value = serde_json::to_value(model.to_file())
         .map_err(|e| SpecError::new("model", format!("cannot represent the model as JSON: {e}")))?;
+    // NOTE: `criteria.filter` is not written while it is the default (so that hashes stay);
+    // written here, its keys can be overridden like any other (`criteria.filter.kind`).
+    if let Some(criteria) = value.get_mut("criteria").and_then(|c| c.as_object_mut()) {
+        if !criteria.contains_key("filter") {
+            let default =
+                serde_json::to_value(xwind_solver::CriteriaFilter::default()).map_err(|e| {
+                    SpecError::new("model", format!("cannot represent the filter: {e}"))
+                })?;
+            criteria.insert(String::from("filter"), default);
+        }
+    }
     for (path, v) in &section.overrides {
         apply_override(&mut value, path, v.clone())
             .map_err(|m| SpecError::new(format!("model.overrides.{path}"), m))?;
