@@ -277,6 +277,30 @@ fn configuration_hash_covers_what_changes_results_only() {
 }
 
 #[test]
+fn the_criteria_filter_is_an_override_and_its_default_keeps_the_hash() {
+    // `criteria.filter` is not written while it is `none`: overriding it with its default gives
+    // the hash of the sweep without the override, the filtered sweep another one.
+    let with = |overrides: Value| {
+        let mut v: Value = serde_json::from_str(SPEC_EXAMPLE).unwrap();
+        v["model"]["overrides"] = overrides;
+        SweepSpec::from_json(&v.to_string())
+    };
+    let plain = SweepSpec::from_json(SPEC_EXAMPLE).unwrap();
+    let none = with(json!({ "criteria.filter.kind": "none" })).unwrap();
+    assert_eq!(none.config_hash(), plain.config_hash());
+    let filtered = with(json!({ "criteria.filter.kind": "en14363" })).unwrap();
+    assert_ne!(filtered.config_hash(), plain.config_hash());
+    assert!(filtered.model.criteria.filter.is_active());
+    let bad = with(json!({ "criteria.filter.kind": "en14363", "criteria.filter.cutoff_hz": 500 }))
+        .expect_err("cut-off beyond its range");
+    assert!(
+        bad.to_string().contains("criteria.filter.cutoff_hz")
+            && bad.to_string().contains("[1, 200]"),
+        "{bad}"
+    );
+}
+
+#[test]
 fn every_sweep_file_of_the_repository_is_valid() {
     let crate_dir = std::fs::canonicalize(env!("CARGO_MANIFEST_DIR")).unwrap();
     let dir = crate_dir.join("../../sweeps");
