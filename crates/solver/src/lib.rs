@@ -6,7 +6,8 @@
 //!
 //! No file or terminal I/O happens here. The main call is [`simulate`]: a validated [`Model`]
 //! (the parameters, [`model`]), a [`Scenario`] and [`Options`] in, an [`Outcome`] out (its
-//! [`Summary`]: every [`Criterion`] judged, the derailment, the peaks; optionally a
+//! [`Summary`]: every [`Criterion`] judged — raw, the paper's evaluation, or with the model's
+//! [`CriteriaFilter`] filtered with the raw values beside them — the derailment, the peaks; optionally a
 //! [`outcome::History`] whose channels [`channels`] declares). Sweeps continue runs from a
 //! [`Prelude`] and stop them early ([`StopWhen`]). [`quasi_static()`] is EN 14067-6's quasi-static
 //! method (a static balance of the same model, no time integration: [`QuasiStatic`],

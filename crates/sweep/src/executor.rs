@@ -61,6 +61,8 @@ pub struct RunOptions {
 }
 
 /// The results of a finished sweep: boundaries of a search, or a study's values.
+// NOTE: one value per finished sweep, moved a few times: the variants' sizes do not matter.
+#[allow(clippy::large_enum_variant)]
 #[derive(Debug, Clone)]
 pub enum SweepOutput {
     /// A critical-speed search (written to `boundaries.json`).
