@@ -22,10 +22,21 @@ fn model(track: TrackKind) -> Model {
 }
 
 fn run(model: &Model, wind_ms: f64, duration_s: f64, dt_s: f64) -> Summary {
+    run_at(model, 300.0, 90.0, wind_ms, duration_s, dt_s)
+}
+
+fn run_at(
+    model: &Model,
+    speed_kmh: f64,
+    angle_deg: f64,
+    wind_ms: f64,
+    duration_s: f64,
+    dt_s: f64,
+) -> Summary {
     let sc = Scenario {
-        vehicle_speed_kmh: 300.0,
+        vehicle_speed_kmh: speed_kmh,
         wind_speed_ms: wind_ms,
-        attack_angle_deg: 90.0,
+        attack_angle_deg: angle_deg,
         wind_entry_s: 0.2,
         duration_s,
     };
@@ -126,22 +137,26 @@ fn filtered_criteria_on_the_rigid_track_are_within_one_percent_at_ten_times_the_
 }
 
 #[test]
-#[ignore = "long: three ballasted and three rigid 3.2 s runs down to 2.5e-5 s (about 15 s); \
-            run with --ignored (numbers in the README, Criteria filter)"]
 fn filtered_lv_family_converges_with_the_step_after_a_landing() {
-    // 300 km/h, 90°, 35 m/s: the windward wheels rise 70 mm and land again. The raw L/V peaks
-    // change by tens of per cent between 1e-4, 5e-5 and 2.5e-5 s; the filtered ones must stay
-    // within SPEC §3.5's 2 % after a landing, and monotone or within 0.1 %.
-    for track in [TrackKind::Rigid, TrackKind::Ballasted] {
+    // Issue 17 part 2's cases. 300 km/h, 90°, 35 m/s on both tracks: the windward wheels rise
+    // 70 mm and land again. 350 km/h, 75°, 28 m/s on the rigid track: the leeward wheelset
+    // chatters against its flange root. The raw L/V peaks change by tens of per cent between
+    // 1e-4, 5e-5 and 2.5e-5 s (they are ill-conditioned: README Limitations); the filtered ones
+    // must stay within SPEC §3.5's 2 % after a landing, and monotone or within 0.1 %. About 15 s.
+    let cases = [
+        (TrackKind::Rigid, 300.0, 90.0, 35.0),
+        (TrackKind::Ballasted, 300.0, 90.0, 35.0),
+        (TrackKind::Rigid, 350.0, 75.0, 28.0),
+    ];
+    for (track, speed, angle, wind) in cases {
         let m = model(track);
         let runs: Vec<Summary> = [1e-4, 5e-5, 2.5e-5]
             .iter()
-            .map(|&dt| run(&m, 35.0, 3.0, dt))
+            .map(|&dt| run_at(&m, speed, angle, wind, 3.0, dt))
             .collect();
-        assert!(
-            runs[2].criteria["wheel_rise"].value.unwrap() > 28.0,
-            "{track:?}: lifted"
-        );
+        let rise = runs[2].criteria["wheel_rise"].value.unwrap();
+        assert!(rise > if wind > 30.0 { 28.0 } else { 5.0 }, "{track:?} {wind} m/s: lifted {rise} mm");
+        let track = format!("{track:?} {speed}/{angle}/{wind}");
         for key in ["nadal", "axle_sum", "bogie_side", "prudhomme", "unloading"] {
             let v: Vec<f64> = runs
                 .iter()
