@@ -5,6 +5,7 @@ use super::{
     BallastedTrack, DIR_ROLL, DIR_Y, DIR_Z, RAIL_BLOCKS, SLOT_DOF, S_BL, S_BR, S_ROLL, S_Y, S_Z,
 };
 use crate::track::{PerWheel, RailLoad, RailMotion};
+use multiversion::multiversion;
 
 impl BallastedTrack {
     /// Rail motion under each wheel at time t, at the rail torsion centre (material velocity of the
@@ -82,11 +83,20 @@ impl BallastedTrack {
     /// slots so that the support loop vectorises; the same physics as [`Supports::forces`] with the
     /// two vertical pad points combined into a seat force and a seat moment.
     pub(super) fn internal_forces(&mut self, qr: &[f64], vr: &[f64], f: &mut [f64]) {
-        let nb = self.nb;
-        let n = self.n_sleepers;
+        internal_forces(self, qr, vr, f);
+    }
+}
+
+/// [`BallastedTrack::internal_forces`], compiled for SSE2 and for AVX2 (chosen at run time; no FMA,
+/// so both give the same bits).
+#[multiversion(targets("x86_64+avx+avx2"))]
+fn internal_forces(tr: &mut BallastedTrack, qr: &[f64], vr: &[f64], f: &mut [f64]) {
+    {
+        let nb = tr.nb;
+        let n = tr.n_sleepers;
         // Beam stiffness (modal, diagonal).
         for blk in 0..RAIL_BLOCKS {
-            let k = &self.modal_stiffness[blk % 3];
+            let k = &tr.modal_stiffness[blk % 3];
             let o = blk * nb;
             for ((fj, kj), qj) in f[o..o + nb].iter_mut().zip(k).zip(&qr[o..o + nb]) {
                 *fj = -kj * qj;
@@ -96,12 +106,12 @@ impl BallastedTrack {
         // the contiguous runs of the mode layout.
         for blk in 0..RAIL_BLOCKS {
             let o = blk * nb;
-            let (dq, dv) = self.seat[2 * blk * n..(2 * blk + 2) * n].split_at_mut(n);
+            let (dq, dv) = tr.seat[2 * blk * n..(2 * blk + 2) * n].split_at_mut(n);
             // The first run covers every slot when K ≥ N/2: assign it, then add the rest.
-            let runs = &self.layout.runs;
+            let runs = &tr.layout.runs;
             let first_full = runs[0] == (0, 0, n);
             if first_full {
-                let g = &self.layout.g[..n];
+                let g = &tr.layout.g[..n];
                 let (mq, mv) = (&qr[o..o + n], &vr[o..o + n]);
                 for i in 0..n {
                     dq[i] = g[i] * mq[i];
@@ -112,7 +122,7 @@ impl BallastedTrack {
                 dv.fill(0.0);
             }
             for &(slot0, pos0, len) in &runs[usize::from(first_full)..] {
-                let g = &self.layout.g[pos0..pos0 + len];
+                let g = &tr.layout.g[pos0..pos0 + len];
                 let (mq, mv) = (&qr[o + pos0..o + pos0 + len], &vr[o + pos0..o + pos0 + len]);
                 let (sq, sv) = (&mut dq[slot0..slot0 + len], &mut dv[slot0..slot0 + len]);
                 for i in 0..len {
@@ -122,15 +132,15 @@ impl BallastedTrack {
             }
         }
         // Supports, all slots at once.
-        let sp = self.sup;
+        let sp = tr.sup;
         let off = RAIL_BLOCKS * nb;
-        let seat = &self.seat;
+        let seat = &tr.seat;
         let col = |i: usize| &seat[i * n..(i + 1) * n];
         let sq = |i: usize| &qr[off + i * n..off + (i + 1) * n];
         let sv = |i: usize| &vr[off + i * n..off + (i + 1) * n];
         let (yq, zq, pq, blq, brq) = (sq(S_Y), sq(S_Z), sq(S_ROLL), sq(S_BL), sq(S_BR));
         let (yv, zv, pv, blv, brv) = (sv(S_Y), sv(S_Z), sv(S_ROLL), sv(S_BL), sv(S_BR));
-        let lambda = &self.lambda[..n];
+        let lambda = &tr.lambda[..n];
         let mut fsl = f[off..off + SLOT_DOF * n].chunks_exact_mut(n);
         let (fy, fz, fp, fbl, fbr) = (
             fsl.next().expect("slot forces"),
@@ -159,7 +169,7 @@ impl BallastedTrack {
             fbr[s] = fr + flr - gk * brq[s] - gc * brv[s];
         }
         // Fasteners, per rail.
-        let mut fr_it = self.seat_force.chunks_exact_mut(n);
+        let mut fr_it = tr.seat_force.chunks_exact_mut(n);
         for side in 0..2 {
             let sg = if side == 0 { -1.0 } else { 1.0 };
             let sdr = sg * sp.dr;
@@ -195,9 +205,9 @@ impl BallastedTrack {
         // Seat forces back onto the rail modes (transpose of the gather).
         for blk in 0..RAIL_BLOCKS {
             let o = blk * nb;
-            let fr = &self.seat_force[blk * n..(blk + 1) * n];
-            for &(slot0, pos0, len) in &self.layout.runs {
-                let g = &self.layout.g[pos0..pos0 + len];
+            let fr = &tr.seat_force[blk * n..(blk + 1) * n];
+            for &(slot0, pos0, len) in &tr.layout.runs {
+                let g = &tr.layout.g[pos0..pos0 + len];
                 let (fm, fs) = (&mut f[o + pos0..o + pos0 + len], &fr[slot0..slot0 + len]);
                 for i in 0..len {
                     fm[i] += g[i] * fs[i];
