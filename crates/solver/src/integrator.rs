@@ -125,12 +125,7 @@ impl Zhai {
         let cq1 = psi * h * h;
         let cv0 = (1.0 + phi) * h;
         let cv1 = phi * h;
-        for i in 0..s.q.len() {
-            let a = s.a[i];
-            let ap = s.a_prev[i];
-            s.q[i] += s.v[i] * h + cq0 * a - cq1 * ap;
-            s.v[i] += cv0 * a - cv1 * ap;
-        }
+        update(&mut s.q, &mut s.v, &s.a, &s.a_prev, [h, cq0, cq1, cv0, cv1]);
         for i in 0..s.y.len() {
             s.y[i] += cv0 * s.ydot[i] - cv1 * s.ydot_prev[i];
         }
@@ -139,6 +134,20 @@ impl Zhai {
         s.t += h;
         s.steps += 1;
         sys.eval(s.t, &s.q, &s.v, &s.y, &mut s.a, &mut s.ydot);
+    }
+}
+
+/// The position and velocity update of one step, `c` = [h, (½ + ψ)h², ψh², (1 + φ)h, φh]:
+/// q += v·h + c₁·a − c₂·a_prev, v += c₃·a − c₄·a_prev, element by element.
+///
+/// NOTE (CPU dispatch): compiled for the x86-64 baseline and for AVX2, chosen at run time (no FMA,
+/// no reassociation: the same bits on every CPU; see `track/ballasted/forces.rs`).
+#[multiversion::multiversion(targets("x86_64+avx+avx2"))]
+fn update(q: &mut [f64], v: &mut [f64], a: &[f64], a_prev: &[f64], c: [f64; 5]) {
+    let [h, cq0, cq1, cv0, cv1] = c;
+    for (((qi, vi), &ai), &api) in q.iter_mut().zip(v.iter_mut()).zip(a).zip(a_prev) {
+        *qi += *vi * h + cq0 * ai - cq1 * api;
+        *vi += cv0 * ai - cv1 * api;
     }
 }
 
