@@ -105,6 +105,14 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
             let csv = dir.join(xwind_sweep::export::BOUNDARIES_CSV_FILE);
             xwind_sweep::layout::write_atomic(&csv, &b.to_tidy_csv())?;
         }
+        if matches!(name, "fig12a" | "fig12b") {
+            // The journal layout of Fig. 12 (85 mm, 7–9 pt) beside the screen figure.
+            let paper = xwind_plot::PlotOptions {
+                style: xwind_plot::FigureStyle::Paper,
+                ..Default::default()
+            };
+            crate::plot_cmd::draw_with(&dir, &paper)?;
+        }
         match (name, report.output) {
             ("fig12a", SweepOutput::Boundaries(b)) => restrict(&b, &dir)?,
             ("fig13", SweepOutput::Boundaries(b)) => {
