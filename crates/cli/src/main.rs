@@ -13,6 +13,7 @@ macro_rules! outln {
     };
 }
 
+mod alignments_cmd;
 mod args;
 mod bench;
 mod compare_cmd;

@@ -66,6 +66,19 @@ pub fn report(spec: &SweepSpec, file: &Path, jobs: usize) {
         spec.simulation.dt_s,
         spec.simulation.wind_entry_s + spec.simulation.duration_s
     );
+    // A sweep over alignments runs the grid once per alignment, one after the other.
+    let sweeps = spec.alignments.len().max(1);
+    if sweeps > 1 {
+        outln!(
+            "  alignments: {sweeps} (one sweep of the grid each, into alignments/<label>/: {})",
+            spec.alignments
+                .iter()
+                .map(xwind_sweep::alignment_label)
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let points = points * sweeps;
     match spec.simulations_total() {
         Some(n) => {
             outln!("  runs: {n} (a parameter study: every grid point at every listed wind)");

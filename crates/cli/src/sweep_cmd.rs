@@ -412,6 +412,12 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| Path::new("results").join(&spec.name));
+    if !spec.alignments.is_empty() {
+        return match shard {
+            Some(s) => crate::alignments_cmd::run_alignments_shard(&spec, &a, &out, s),
+            None => crate::alignments_cmd::run_alignments(&spec, &a, &out),
+        };
+    }
     if !spec.seeds.is_empty() {
         return match shard {
             Some(s) => crate::seeds_cmd::run_seeds_shard(&spec, &a, &out, s),
@@ -432,12 +438,20 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
 }
 
 /// Run `xwind merge`: the shards of `DIR/shards/` into `DIR`'s results and figures; for a
-/// sharded sweep over seeds (`DIR/seeds/order.json`), every seed's shards, then `seeds.json`.
+/// sharded sweep over seeds (`DIR/seeds/order.json`), every seed's shards, then `seeds.json`;
+/// over alignments (`DIR/alignments/order.json`), every alignment's shards, then `alignments.json`.
 pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
     let _lock = crate::results_dir::lock(&a.dir)?;
     let order = a.dir.join("seeds").join(crate::seeds_cmd::SEED_ORDER_FILE);
     if order.exists() {
         return crate::seeds_cmd::merge_seeds(&a.dir, &order);
+    }
+    let order = a
+        .dir
+        .join(xwind_sweep::ALIGNMENTS_DIR)
+        .join(crate::alignments_cmd::ALIGNMENT_ORDER_FILE);
+    if order.exists() {
+        return crate::alignments_cmd::merge_alignments(&a.dir, &order, !a.no_plot);
     }
     let r = merge_shards(&a.dir).map_err(sweep_error)?;
     for w in &r.warnings {

@@ -44,6 +44,7 @@
 //! - in the sweep file: `CRITERIA` (the criterion keys) and `TrackKind` (`model.track`);
 //! - for the warm start's load index: `SteadyOverturning`.
 
+pub mod alignments;
 pub mod boundaries;
 pub mod compare;
 pub mod error;
@@ -70,6 +71,9 @@ pub mod spec;
 pub mod study;
 pub mod synthetic;
 
+pub use alignments::{
+    alignment_dir, alignment_label, with_alignment, AlignmentIndex, ALIGNMENTS_DIR, ALIGNMENTS_FILE,
+};
 pub use boundaries::{Areas, Boundaries, PointBoundaries, Surfaces, SweepTotals};
 pub use compare::{Comparison, ComparisonRow};
 pub use error::{SpecError, SweepError};

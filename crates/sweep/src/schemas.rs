@@ -66,6 +66,11 @@ pub fn all() -> Vec<FileSchema> {
             "boundaries.json of a search sweep"
         ),
         file_schema!(
+            "alignments.schema.json",
+            crate::AlignmentIndex,
+            "alignments.json of a sweep over several track alignments"
+        ),
+        file_schema!(
             "study.schema.json",
             crate::Study,
             "study.json of a parameter study"

@@ -382,6 +382,65 @@ fn a_curve_is_fixed_per_sweep_file_and_checked_at_every_grid_speed() {
 }
 
 #[test]
+fn a_list_of_alignments_gives_one_sweep_per_alignment_with_the_single_files_hash() {
+    // `alignments` runs the grid once per entry; each entry's sweep is exactly the sweep of a
+    // file giving that one `alignment` (same configuration hash, so journals and results are
+    // interchangeable), and the file's own hash is the tangent one (its model is unchanged).
+    let a =
+        |aq: f64| json!({ "kind": "curve", "direction": "left", "cant_mm": 110, "a_q_ms2": aq });
+    let mut v: Value = serde_json::from_str(SPEC_EXAMPLE).unwrap();
+    v["alignments"] = json!([a(0.0), a(0.5), a(1.0)]);
+    v["grid"]["vehicle_speed_kmh"] = json!([250, 300]);
+    let spec = SweepSpec::from_json(&v.to_string()).unwrap();
+    let labels: Vec<String> = spec
+        .alignments
+        .iter()
+        .map(xwind_sweep::alignment_label)
+        .collect();
+    assert_eq!(
+        labels,
+        ["left-h110-aq0", "left-h110-aq0.5", "left-h110-aq1"]
+    );
+    for (al, aq) in spec.alignments.iter().zip([0.0, 0.5, 1.0]) {
+        let mut single = v.clone();
+        single.as_object_mut().unwrap().remove("alignments");
+        single["alignment"] = a(aq);
+        let single = SweepSpec::from_json(&single.to_string()).unwrap();
+        assert_eq!(
+            xwind_sweep::with_alignment(&spec, al).config_hash(),
+            single.config_hash()
+        );
+    }
+    let mut tangent = v.clone();
+    tangent.as_object_mut().unwrap().remove("alignments");
+    let tangent = SweepSpec::from_json(&tangent.to_string()).unwrap();
+    assert!(tangent.alignments.is_empty());
+    assert_eq!(spec.config_hash(), tangent.config_hash());
+    // Errors name the entry and the key; at 100 km/h a_q = 1 needs R = 449 m (< 1000 m).
+    let e = error_with(|v| {
+        v["alignments"] = json!([a(0.0), a(1.0)]);
+        v["grid"]["vehicle_speed_kmh"] = json!([100, 300]);
+        v["simulation"]["dt_s"] = json!(5e-5);
+    });
+    assert_key(&e, "alignments[1].a_q_ms2", &["100 km/h", "1000 m"]);
+    let e = error_with(|v| v["alignments"] = json!([a(0.5), a(0.5)]));
+    assert_key(&e, "alignments[1]", &["alignments[0]", "left-h110-aq0.5"]);
+    let e = error_with(|v| v["alignments"] = json!([]));
+    assert_key(&e, "alignments", &["empty"]);
+    let e = error_with(|v| {
+        v["alignments"] = json!([a(0.5)]);
+        v["alignment"] = a(1.0);
+    });
+    assert_key(&e, "alignments", &["not together with alignment"]);
+    let e = error_with(|v| {
+        v["alignments"] = json!([a(0.5)]);
+        v.as_object_mut().unwrap().remove("wind_speed_ms");
+        v["study"] = json!({ "wind_speed_ms": [10, 20] });
+    });
+    assert_key(&e, "alignments", &["search only"]);
+}
+
+#[test]
 fn the_settled_stop_is_on_by_default_and_leaves_the_configuration_hash_alone() {
     // `simulation.settled_stop` (default true) is not serialised when true: the committed
     // results of fig12a keep their hash (results/paper/fig12a/boundaries.json), and turning it

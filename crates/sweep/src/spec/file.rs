@@ -174,6 +174,11 @@ pub struct SweepFile {
     /// `a_q_ms2` and `cant_mm` takes its radius from each grid speed (SPEC §3.8).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub alignment: Option<Alignment>,
+    /// Several track alignments (not with `alignment`): the sweep runs once per alignment, each
+    /// into `alignments/<label>/` of the results folder, and writes the index `alignments.json`
+    /// (`xwind_sweep::alignments`). A search only; not with `seeds`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alignments: Option<Vec<Alignment>>,
     /// The criterion that defines the warning boundary B_W (default `unloading`, the paper's;
     /// `running_gear_unloading` for the EN 14067-6 characteristic wind curve). Searched too.
     #[serde(default, skip_serializing_if = "Option::is_none")]

@@ -77,6 +77,9 @@ pub struct SweepSpec {
     pub boundary_criterion: String,
     /// Seeds of a turbulent wind (empty: one sweep; [`crate::seeds`]).
     pub seeds: Vec<u64>,
+    /// Track alignments of a sweep over alignments (empty: one sweep with the model's;
+    /// [`crate::alignments`]).
+    pub alignments: Vec<xwind_solver::model::Alignment>,
     /// Dynamic runs (default) or the quasi-static method.
     pub method: SweepMethod,
 }
@@ -229,6 +232,7 @@ impl SweepSpec {
                 .boundary_criterion
                 .unwrap_or_else(|| Criterion::WARNING.key().to_string()),
             seeds: Vec::new(),
+            alignments: Vec::new(),
             method: SweepMethod::Dynamic,
         })
     }

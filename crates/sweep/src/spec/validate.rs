@@ -1,12 +1,14 @@
 //! Validation of a sweep file into a [`SweepSpec`]: ranges, grid axes, the name, and the
 //! solver's own check of every scenario of the grid.
 
+use xwind_solver::model::Alignment;
 use xwind_solver::{Criterion, Model, Options, Scenario};
 
 use super::criteria::resolve_criteria;
 use super::mode::resolve_mode;
 use super::model::resolve_model;
 use super::{SweepFile, SweepMethod, SweepMode, SweepSpec, ANGLE_RANGE_DEG, SPEED_RANGE_KMH};
+use crate::alignments::alignment_label;
 use crate::error::SpecError;
 use crate::grid::grid_points;
 
@@ -156,6 +158,7 @@ impl SweepSpec {
                 )
             })?;
         }
+        let alignment_given = file.alignment.is_some();
         if let Some(alignment) = file.alignment {
             model.track.alignment = alignment;
             model.validate().map_err(|e| {
@@ -166,14 +169,7 @@ impl SweepSpec {
             })?;
         }
         // A curve must resolve at every grid speed (a_q may ask for a radius or cant out of range).
-        for &v in &file.grid.vehicle_speed_kmh {
-            model.curve_at(v).map_err(|e| {
-                SpecError::new(
-                    format!("alignment{}", e.key.trim_start_matches("track.alignment")),
-                    format!("at {v} km/h: {}", e.message),
-                )
-            })?;
-        }
+        check_curve_at_speeds(&model, "alignment", &file.grid.vehicle_speed_kmh)?;
         let boundary_criterion = match file.boundary_criterion {
             None => Criterion::WARNING.key().to_string(),
             Some(k) => {
@@ -230,6 +226,26 @@ impl SweepSpec {
         if method == SweepMethod::QuasiStatic {
             check_quasi_static(&mode, &model, &boundary_criterion, &seeds)?;
         }
+        let alignments = match file.alignments {
+            None => Vec::new(),
+            Some(list) => {
+                let why = if alignment_given {
+                    Some("not together with alignment: give the one alignment in the list")
+                } else if file_is_study(&mode) {
+                    Some("a search only (give wind_speed_ms, not study)")
+                } else if !seeds.is_empty() {
+                    Some("not together with seeds")
+                } else if method == SweepMethod::QuasiStatic {
+                    Some("not with \"method\": \"quasi_static\"")
+                } else {
+                    None
+                };
+                if let Some(why) = why {
+                    return Err(SpecError::new("alignments", why));
+                }
+                check_alignments(list, &model, &file.grid.vehicle_speed_kmh)?
+            }
+        };
         Ok(SweepSpec {
             name: file.name,
             description: file.description,
@@ -241,9 +257,58 @@ impl SweepSpec {
             criteria,
             boundary_criterion,
             seeds,
+            alignments,
             method,
         })
     }
+}
+
+/// Every grid speed resolves the model's curve (`key`: the sweep key that gave it).
+fn check_curve_at_speeds(model: &Model, key: &str, speeds_kmh: &[f64]) -> Result<(), SpecError> {
+    for &v in speeds_kmh {
+        model.curve_at(v).map_err(|e| {
+            SpecError::new(
+                format!("{key}{}", e.key.trim_start_matches("track.alignment")),
+                format!("at {v} km/h: {}", e.message),
+            )
+        })?;
+    }
+    Ok(())
+}
+
+/// The list of a sweep over alignments: each valid on the model and at every grid speed, the
+/// labels (folder names) distinct.
+fn check_alignments(
+    list: Vec<Alignment>,
+    model: &Model,
+    speeds_kmh: &[f64],
+) -> Result<Vec<Alignment>, SpecError> {
+    if list.is_empty() {
+        return Err(SpecError::new(
+            "alignments",
+            "the list is empty: give one alignment at least (or use alignment)",
+        ));
+    }
+    for (i, a) in list.iter().enumerate() {
+        let key = format!("alignments[{i}]");
+        let mut m = model.clone();
+        m.track.alignment = a.clone();
+        m.validate().map_err(|e| {
+            SpecError::new(
+                format!("{key}{}", e.key.trim_start_matches("track.alignment")),
+                e.message,
+            )
+        })?;
+        check_curve_at_speeds(&m, &key, speeds_kmh)?;
+        let label = alignment_label(a);
+        if let Some(j) = list[..i].iter().position(|b| alignment_label(b) == label) {
+            return Err(SpecError::new(
+                key,
+                format!("the same alignment as alignments[{j}] ({label}); every entry must differ"),
+            ));
+        }
+    }
+    Ok(list)
 }
 
 /// A quasi-static sweep searches the running-gear unloading of a steady wind over a range: no
