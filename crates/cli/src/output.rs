@@ -46,6 +46,20 @@ pub fn print_summary(s: &Summary) {
             outln!("  NOTE: {note}");
         }
     }
+    if let Some(c) = &s.curve {
+        outln!(
+            "  curve: R = {:.0} m, cant {:.0} mm, a_q = {:.2} m/s², inner side {}{}",
+            c.radius_m,
+            c.cant_mm,
+            c.a_q_ms2,
+            c.inner_side,
+            match c.wind_from.as_deref() {
+                Some("inside") => ", wind from the inside: the windward wheels are the inner ones",
+                Some(_) => ", wind from the outside: the windward wheels are the outer ones",
+                None => "",
+            }
+        );
+    }
     let outcome = match &s.outcome {
         RunStatus::Completed => "completed, no derailment".to_string(),
         RunStatus::Stopped { at_s } => {

@@ -85,8 +85,10 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         .validate()
         .map_err(|e| BadInput(format!("--history-interval-s: {}", e.message)))?;
     }
-    let outcome = simulate(&model, &scenario, &options)
+    let mut outcome = simulate(&model, &scenario, &options)
         .map_err(|e| BadInput(in_model_file(&e, a.model.as_deref())))?;
+    // On a curve every side the summary names is also named inner or outer (SPEC §3.8).
+    xwind_solver::curve::sides::name_sides(&mut outcome.summary);
     if let Some(dir) = &a.out {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
         if let Some(h) = &outcome.history {

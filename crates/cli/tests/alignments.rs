@@ -136,3 +136,59 @@ fn a_sweep_over_alignments_runs_each_as_its_own_sweep_and_indexes_them() {
         stderr(&m)
     );
 }
+
+#[test]
+fn xwind_simulate_on_a_curve_names_the_inner_and_outer_side() {
+    // A right curve with the wind from the left (90°): the wind blows from the outside, so the
+    // windward wheels are on the left and `xwind simulate` names them the outer ones; the text
+    // report says which side the windward wheels are.
+    let dir = tempdir("simulate-curve");
+    let model = xwind().args(["model", "show"]).output().unwrap();
+    ok(&model);
+    let mut m: serde_json::Value = serde_json::from_slice(&model.stdout).unwrap();
+    m["track"]["alignment"] = serde_json::json!(
+        { "kind": "curve", "direction": "right", "cant_mm": 110, "a_q_ms2": 1.0 }
+    );
+    let file = dir.join("curve.json");
+    std::fs::write(&file, m.to_string()).unwrap();
+    let run = |json: bool| {
+        let mut c = xwind();
+        c.args([
+            "simulate",
+            "--track",
+            "rigid",
+            "--speed-kmh",
+            "300",
+            "--wind-ms",
+            "20",
+        ])
+        .args(["--angle-deg", "90", "--duration-s", "0.5", "--model"])
+        .arg(&file);
+        if json {
+            c.arg("--json");
+        }
+        let o = c.output().unwrap();
+        ok(&o);
+        String::from_utf8_lossy(&o.stdout).to_string()
+    };
+    let s: serde_json::Value = serde_json::from_str(&run(true)).unwrap();
+    assert_eq!(s["curve"]["wind_from"], "outside");
+    // EN's running-gear unloading judges the windward side: the left, outer one.
+    let place = s["criteria"]["running_gear_unloading"]["where"]
+        .as_str()
+        .unwrap();
+    assert!(place.ends_with(" L side (outer)"), "{place}");
+    // `unloading` is the largest over all wheels: whichever it is, its side is named.
+    let place = s["criteria"]["unloading"]["where"].as_str().unwrap();
+    assert!(
+        place.ends_with(" L (outer)") || place.ends_with(" R (inner)"),
+        "{place}"
+    );
+    let text = run(false);
+    assert!(
+        text.contains(
+            "inner side right, wind from the outside: the windward wheels are the outer ones"
+        ),
+        "{text}"
+    );
+}

@@ -303,9 +303,11 @@ fn run(m: &Model, angle: f64, wind: f64) -> xwind_solver::Summary {
         wind_entry_s: 0.2,
         duration_s: 0.8,
     };
-    xwind_solver::simulate(m, &sc, &xwind_solver::Options::default())
+    let mut s = xwind_solver::simulate(m, &sc, &xwind_solver::Options::default())
         .expect("valid run")
-        .summary
+        .summary;
+    xwind_solver::curve::sides::name_sides(&mut s);
+    s
 }
 
 #[test]
@@ -380,6 +382,46 @@ fn a_left_curve_mirrors_a_right_curve() {
                 (x - y).abs() <= 1e-3 * x.abs().max(1e-3),
                 "{key}: {x} vs {y}"
             );
+        }
+    }
+    // The criteria name the side of the curve: the unloaded wheel is the windward one, here the
+    // inner one on both (`w… L (inner)` on the left curve, `w… R (inner)` on the right one); the
+    // largest bogie-side L/V is on the leeward (outer) side of both, mirrored.
+    let place = |s: &xwind_solver::Summary, k: &str| s.criteria[k].location.clone().unwrap();
+    assert!(
+        place(&a, "unloading").ends_with(" L (inner)"),
+        "{}",
+        place(&a, "unloading")
+    );
+    assert!(
+        place(&b, "unloading").ends_with(" R (inner)"),
+        "{}",
+        place(&b, "unloading")
+    );
+    let (sa, sb) = (place(&a, "bogie_side"), place(&b, "bogie_side"));
+    assert!(sa.ends_with(" R side (outer)"), "{sa}");
+    assert_eq!(sb, sa.replace(" R ", " L "));
+}
+
+#[test]
+fn the_criteria_name_the_outer_side_when_the_wind_blows_from_the_outside() {
+    // A right curve with the wind from the left (90°): the windward wheels, which the criteria
+    // judge, are the outer ones; the summary says so, and tangent track names no curve side.
+    let right = model(
+        TrackKind::Rigid,
+        curve(CurveDirection::Right, None, Some(110.0), Some(0.5)),
+    );
+    let s = run(&right, 90.0, 20.0);
+    assert_eq!(
+        s.curve.as_ref().unwrap().wind_from.as_deref(),
+        Some("outside")
+    );
+    let unloading = s.criteria["unloading"].location.clone().unwrap();
+    assert!(unloading.ends_with(" L (outer)"), "{unloading}");
+    let tangent = run(&model(TrackKind::Rigid, Alignment::Tangent), 90.0, 20.0);
+    for (key, c) in &tangent.criteria {
+        if let Some(p) = &c.location {
+            assert!(!p.contains('('), "{key}: {p}");
         }
     }
 }

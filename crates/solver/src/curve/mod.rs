@@ -60,6 +60,7 @@ use crate::system::CoupledSystem;
 use crate::vehicle::{dof, ix, wheelset_body, Vehicle, GRAVITY, N_DOF};
 
 pub mod relax;
+pub mod sides;
 
 /// The vehicle's generalized forces at positions `q` and velocities `v` (the steady curving
 /// state's wheelset spin rates), series-damper strokes `y`, gyroscopic moments included, with the
