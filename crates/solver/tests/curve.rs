@@ -312,35 +312,40 @@ fn run(m: &Model, angle: f64, wind: f64) -> xwind_solver::Summary {
 
 #[test]
 fn a_very_large_radius_reproduces_tangent_criteria() {
-    // R = 10⁶ m at the balancing cant (1.06 mm at 300 km/h), 25 m/s at 90°, rigid track. The
-    // steady wheel loads are tangent track's within 0.1 % (measured 1.6·10⁻⁴); the criteria within 0.5 %
-    // (absolute floor 10⁻⁴ for values near zero). Measured: up to 0.25 % (unloading, bogie_side);
-    // R = 10⁷ m gives the same spread, so it is not the curvature but the start: the curving
-    // state has the wheelsets a few µm off centre (the pure-rolling offset, creep on) where
-    // tangent track starts exactly centred (creep off), and the peaks of a run near wheel lift
-    // move by a few 10⁻³ under µm changes of the start.
-    let wind = 25.0;
+    // The curve's effect on the criteria is first order in the curvature κ = 1/R (a_q = 0, the
+    // balancing cant, rigid track, 300 km/h, 90°, 0.8 s; `measure_large_radius_convergence`):
+    // at 20 m/s axle_sum differs from tangent track by 1.2e-2 at R = 1e5 m, 1.35e-3 at 1e6 m and
+    // 1.3e-4 at 1e7 m, unloading by 1.6e-2, 2.1e-3 and 4.7e-4. So R = 1e7 m reproduces tangent
+    // track within the brief's 0.1 % (every criterion; measured ≤ 4.7e-4), while R = 1e6 m
+    // still carries the curve's own 0.1–0.3 % (asserted 0.5 %). At 25 m/s, nearer wheel lift,
+    // bogie_side and nadal keep a 0.1–0.25 % spread at every R (1e6 and 1e7 alike): there the
+    // peaks move by a few 1e-3 under the µm start change (the curving state has the wheelsets a
+    // few µm off centre with creep on; tangent track starts centred, creep off).
     let straight = model(TrackKind::Rigid, Alignment::Tangent);
-    let big = model(
-        TrackKind::Rigid,
-        curve(CurveDirection::Right, Some(1e6), None, Some(0.0)),
-    );
-    let (t0, c0) = (steady(&straight, 300.0).1, steady(&big, 300.0).1);
+    let at = |r: f64| {
+        model(
+            TrackKind::Rigid,
+            curve(CurveDirection::Right, Some(r), None, Some(0.0)),
+        )
+    };
+    let (t0, c0) = (steady(&straight, 300.0).1, steady(&at(1e6), 300.0).1);
     for (a, b) in t0.wheel_loads.iter().zip(&c0.wheel_loads) {
         assert!((a / b - 1.0).abs() < 1e-3, "steady load {a} vs {b}");
     }
-    let tangent = run(&straight, 90.0, wind);
-    let big = run(&big, 90.0, wind);
-    assert!(big.curve.is_some() && tangent.curve.is_none());
-    for (key, a) in &tangent.criteria {
-        let b = &big.criteria[key];
-        if let (Some(x), Some(y)) = (a.value, b.value) {
-            assert!(
-                (x - y).abs() <= 5e-3 * x.abs().max(0.02),
-                "{key}: tangent {x}, R = 1e6 m {y}"
-            );
+    for (r, wind, tol) in [(1e7, 20.0, 1e-3), (1e6, 25.0, 5e-3)] {
+        let tangent = run(&straight, 90.0, wind);
+        let big = run(&at(r), 90.0, wind);
+        assert!(big.curve.is_some() && tangent.curve.is_none());
+        for (key, a) in &tangent.criteria {
+            let b = &big.criteria[key];
+            if let (Some(x), Some(y)) = (a.value, b.value) {
+                assert!(
+                    (x - y).abs() <= tol * x.abs().max(0.02),
+                    "{key}: tangent {x}, R = {r} m {y} (tolerance {tol})"
+                );
+            }
+            assert_eq!(a.exceeded, b.exceeded, "{key}");
         }
-        assert_eq!(a.exceeded, b.exceeded, "{key}");
     }
 }
 
@@ -484,4 +489,35 @@ fn report_steady_state_r7000_h110_350kmh() {
         }
     }
     let _ = GRAVITY;
+}
+
+#[test]
+#[ignore = "measurement: R = 1e5, 1e6, 1e7 m against each other and tangent track"]
+fn measure_large_radius_convergence() {
+    for wind in [15.0, 20.0, 25.0] {
+        let straight = run(&model(TrackKind::Rigid, Alignment::Tangent), 90.0, wind);
+        let at = |r: f64| {
+            run(
+                &model(
+                    TrackKind::Rigid,
+                    curve(CurveDirection::Right, Some(r), None, Some(0.0)),
+                ),
+                90.0,
+                wind,
+            )
+        };
+        let (a, b, c) = (at(1e5), at(1e6), at(1e7));
+        for (key, t) in &straight.criteria {
+            let v = |s: &xwind_solver::Summary| s.criteria[key].value;
+            if let (Some(t), Some(x5), Some(x6), Some(x7)) = (t.value, v(&a), v(&b), v(&c)) {
+                let rel = |x: f64, y: f64| (x - y) / y.abs().max(1e-12);
+                println!(
+                    "U {wind} {key:<24} tangent {t:.6} | 1e5 {x5:.6} 1e6 {x6:.6} 1e7 {x7:.6} | 1e6/tan {:+.2e} 1e6/1e7 {:+.2e} 1e5/1e6 {:+.2e}",
+                    rel(x6, t),
+                    rel(x6, x7),
+                    rel(x5, x6)
+                );
+            }
+        }
+    }
 }
