@@ -58,6 +58,9 @@ pub struct Judge {
     detector: DerailmentDetector,
     bodies: [BodyFrame; N_BODIES],
     e0: f64,
+    /// On a curve, the body force per unit mass in the track frame (lateral, vertical), m/s²:
+    /// the point of no return is judged against it ([`RockingBody::under_body_force`]).
+    body_force: Option<(f64, f64)>,
     p0: [[f64; 2]; 4],
     windward: Option<usize>,
     steady: SteadyTracker,
@@ -109,6 +112,11 @@ impl Judge {
             detector,
             bodies: *s.bodies,
             e0: s.rolling_circle_half_spacing_m,
+            // NOTE (curve): checked when the run was built, so an error here cannot happen.
+            body_force: crate::curve::from_model(model, s.speed)
+                .ok()
+                .flatten()
+                .map(|c| c.body_acceleration()),
             p0: s.p0,
             windward: s.windward,
             steady: SteadyTracker::new(s.steady_window_s, s.steady_tolerance, s.end_s, s.from_s),
@@ -177,14 +185,11 @@ impl Judge {
         }
         let mut rocking = [None; 2];
         for (slot, &lee) in rocking.iter_mut().zip(self.detector.leeward_signs()) {
-            *slot = Some(vehicle_on_leeward_rail(
-                &self.bodies,
-                q,
-                v,
-                wind,
-                lee,
-                self.e0,
-            ));
+            let body = vehicle_on_leeward_rail(&self.bodies, q, v, wind, lee, self.e0);
+            *slot = Some(match self.body_force {
+                Some((fy, fz)) => body.under_body_force(lee, fy, fz),
+                None => body,
+            });
         }
         self.detector
             .observe(t, contacts, &self.rise, car_roll, &rocking)

@@ -98,6 +98,27 @@ impl RockingBody {
         )
     }
 
+    /// The same body under a body force per unit mass (f_y, f_z) in its frame (m/s², y toward
+    /// the right, z down) instead of gravity g along z, about the edge on the `leeward` side (+1
+    /// right, −1 left): on a canted curve, gravity and the frame's centripetal acceleration
+    /// (`crate::curve`). The test is that of gravity g_eff = |f| along f: the centre of mass is
+    /// seen in axes turned by β = atan2(f_y, f_z) about the edge (the aerodynamic moment, the
+    /// angular momentum and the inertia about the edge do not change with the axes), and the
+    /// weight is m·g_eff (kept as the mass m·g_eff/g, since [`Self::potential`] uses g).
+    /// An outward f_y with the wind from the outside moves the centre of mass toward windward
+    /// over the edge (a larger barrier); with the wind from the inside, toward the edge.
+    pub fn under_body_force(self, leeward: f64, fy: f64, fz: f64) -> RockingBody {
+        let (sb, cb) = fy.atan2(fz).sin_cos();
+        let (gy, gz) = (-leeward * self.arm_m, -self.height_m);
+        let (gy2, gz2) = (gy * cb - gz * sb, gy * sb + gz * cb);
+        RockingBody {
+            mass: self.mass * fy.hypot(fz) / GRAVITY,
+            arm_m: -leeward * gy2,
+            height_m: -gz2,
+            ..self
+        }
+    }
+
     /// The energy test (module docs).
     pub fn tipping(&self) -> Tipping {
         let (r, alpha) = self.polar();
@@ -193,6 +214,29 @@ mod tests {
             rate,
             moment,
         }
+    }
+
+    #[test]
+    fn a_tilted_body_force_is_gravity_along_it() {
+        // The box on its right (leeward) edge under f = g_eff·(sin β, cos β), β < 0: f_y points
+        // to the windward side. Its potential of a rotation δ toward leeward is, by hand, that of
+        // vertical gravity g_eff with the centre of mass turned away from the edge by −β:
+        // U(δ) = m·g_eff·R·[cos(δ − α′) − cos α′] − M·δ, α′ = α − β.
+        let b = box_on_edge(0.0, 2.0e4);
+        let (g_eff, beta) = (10.5_f64, -0.12_f64);
+        let t = b.under_body_force(1.0, g_eff * beta.sin(), g_eff * beta.cos());
+        let alpha = (0.75_f64).atan2(1.5) - beta;
+        let r = 0.75_f64.hypot(1.5);
+        for delta in [0.05, 0.2, 0.4] {
+            let u = 1000.0 * g_eff * r * ((delta - alpha).cos() - alpha.cos()) - 2.0e4 * delta;
+            assert!((t.potential(delta) - u).abs() < 1e-9 * u.abs(), "{delta}");
+        }
+        // Mirror: the left edge with the mirrored force is the same body.
+        let m = b.under_body_force(-1.0, -g_eff * beta.sin(), g_eff * beta.cos());
+        assert!((m.arm_m - t.arm_m).abs() < 1e-12 && (m.height_m - t.height_m).abs() < 1e-12);
+        // No tilt, g_eff = g: unchanged.
+        let same = b.under_body_force(1.0, 0.0, GRAVITY);
+        assert!((same.arm_m - b.arm_m).abs() < 1e-15 && (same.mass - b.mass).abs() < 1e-9);
     }
 
     /// Integrate the rigid rocking of the box (exact equation of motion I·δ̈ = −U'(δ), RK4, fine
