@@ -184,6 +184,27 @@ fn xwind_simulate_on_a_curve_names_the_inner_and_outer_side() {
         place.ends_with(" L (outer)") || place.ends_with(" R (inner)"),
         "{place}"
     );
+    // A filtered run names the sides of its raw criteria too.
+    let mut c = xwind();
+    c.args([
+        "simulate",
+        "--track",
+        "rigid",
+        "--speed-kmh",
+        "300",
+        "--wind-ms",
+        "20",
+    ])
+    .args(["--angle-deg", "90", "--duration-s", "0.5", "--json"])
+    .args(["--criteria-filter", "en14363", "--model"])
+    .arg(&file);
+    let o = c.output().unwrap();
+    ok(&o);
+    let f: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let raw = f["criteria_raw"]["running_gear_unloading"]["where"]
+        .as_str()
+        .unwrap();
+    assert!(raw.ends_with(" L side (outer)"), "{raw}");
     let text = run(false);
     assert!(
         text.contains(

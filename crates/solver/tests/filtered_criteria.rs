@@ -155,7 +155,10 @@ fn filtered_lv_family_converges_with_the_step_after_a_landing() {
             .map(|&dt| run_at(&m, speed, angle, wind, 3.0, dt))
             .collect();
         let rise = runs[2].criteria["wheel_rise"].value.unwrap();
-        assert!(rise > if wind > 30.0 { 28.0 } else { 5.0 }, "{track:?} {wind} m/s: lifted {rise} mm");
+        assert!(
+            rise > if wind > 30.0 { 28.0 } else { 5.0 },
+            "{track:?} {wind} m/s: lifted {rise} mm"
+        );
         let track = format!("{track:?} {speed}/{angle}/{wind}");
         for key in ["nadal", "axle_sum", "bogie_side", "prudhomme", "unloading"] {
             let v: Vec<f64> = runs

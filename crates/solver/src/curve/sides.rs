@@ -29,7 +29,7 @@ pub fn with_curve_side(place: &str, inner: usize) -> String {
 }
 
 /// On a curve (`summary.curve`), name the curve side of every place in `summary` (criteria,
-/// derailment, the run's status); on tangent track nothing. `xwind simulate` calls it on the
+/// the raw criteria beside filtered ones, derailment, the run's status); on tangent track nothing. `xwind simulate` calls it on the
 /// summary it writes and prints.
 // NOTE: called by the caller of `simulate`, not inside it: any call added to the run's code in
 // `simulate.rs` (tried in `finish`, in `simulate_until`, with and without `#[inline(never)]`)
@@ -44,7 +44,8 @@ pub fn name_sides(summary: &mut Summary) {
         return;
     };
     let name = |p: &mut String| *p = with_curve_side(p, inner);
-    for c in summary.criteria.values_mut() {
+    let raw = summary.criteria_raw.iter_mut().flat_map(|m| m.values_mut());
+    for c in summary.criteria.values_mut().chain(raw) {
         if let Some(p) = c.location.as_mut() {
             name(p);
         }

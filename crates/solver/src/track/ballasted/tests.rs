@@ -501,13 +501,30 @@ fn mv_bits() {
     let mut tr = default_track(m.window.sleepers_per_ring, m.window.mode_cutoff_per_nyquist);
     let mut rng = Lcg(7);
     let (mut q, v) = random_state(&tr, &mut rng);
-    for (i, x) in q.iter_mut().enumerate() { if i % 3 == 0 { *x = 0.0; } if i % 7 == 0 { *x = -0.0; } }
+    for (i, x) in q.iter_mut().enumerate() {
+        if i % 3 == 0 {
+            *x = 0.0;
+        }
+        if i % 7 == 0 {
+            *x = -0.0;
+        }
+    }
     let nd = tr.ring_dof;
     let mut f = vec![0.0; nd];
     let mut g = vec![0.0; nd];
     tr.internal_forces(&q[..nd], &v[..nd], &mut f);
     tr.internal_forces_ref(&q[..nd], &v[..nd], &mut g);
-    let nbad = f.iter().zip(&g).filter(|(a, b)| a.to_bits() != b.to_bits()).count();
-    let (i, a, b) = f.iter().zip(&g).enumerate().find(|(_, (a, b))| a.to_bits() != b.to_bits()).map(|(i,(a,b))| (i, *a, *b)).unwrap_or((0, 0.0, 0.0));
+    let nbad = f
+        .iter()
+        .zip(&g)
+        .filter(|(a, b)| a.to_bits() != b.to_bits())
+        .count();
+    let (i, a, b) = f
+        .iter()
+        .zip(&g)
+        .enumerate()
+        .find(|(_, (a, b))| a.to_bits() != b.to_bits())
+        .map(|(i, (a, b))| (i, *a, *b))
+        .unwrap_or((0, 0.0, 0.0));
     assert_eq!(nbad, 0, "first {i}: {a} vs {b}");
 }
