@@ -367,164 +367,44 @@ fn rejects_a_ring_shorter_than_two_wheelbases() {
     assert_eq!(e.key, "track.window.sleepers_per_ring");
 }
 
-use super::{DIR_ROLL, DIR_Y, DIR_Z, RAIL_BLOCKS, SLOT_DOF, S_BL, S_BR, S_ROLL, S_Y, S_Z};
-impl BallastedTrack {
-    pub(super) fn internal_forces_ref(&mut self, qr: &[f64], vr: &[f64], f: &mut [f64]) {
-        let nb = self.nb;
-        let n = self.n_sleepers;
-        // Beam stiffness (modal, diagonal).
-        for blk in 0..RAIL_BLOCKS {
-            let k = &self.modal_stiffness[blk % 3];
-            let o = blk * nb;
-            for ((fj, kj), qj) in f[o..o + nb].iter_mut().zip(k).zip(&qr[o..o + nb]) {
-                *fj = -kj * qj;
-            }
-        }
-        // Rail displacement and rate at the seats per slot: `seat[(2·blk + 0|1)·n + slot]`, from
-        // the contiguous runs of the mode layout.
-        for blk in 0..RAIL_BLOCKS {
-            let o = blk * nb;
-            let (dq, dv) = self.seat[2 * blk * n..(2 * blk + 2) * n].split_at_mut(n);
-            // The first run covers every slot when K ≥ N/2: assign it, then add the rest.
-            let runs = &self.layout.runs;
-            let first_full = runs[0] == (0, 0, n);
-            if first_full {
-                let g = &self.layout.g[..n];
-                let (mq, mv) = (&qr[o..o + n], &vr[o..o + n]);
-                for i in 0..n {
-                    dq[i] = g[i] * mq[i];
-                    dv[i] = g[i] * mv[i];
-                }
-            } else {
-                dq.fill(0.0);
-                dv.fill(0.0);
-            }
-            for &(slot0, pos0, len) in &runs[usize::from(first_full)..] {
-                let g = &self.layout.g[pos0..pos0 + len];
-                let (mq, mv) = (&qr[o + pos0..o + pos0 + len], &vr[o + pos0..o + pos0 + len]);
-                let (sq, sv) = (&mut dq[slot0..slot0 + len], &mut dv[slot0..slot0 + len]);
-                for i in 0..len {
-                    sq[i] += g[i] * mq[i];
-                    sv[i] += g[i] * mv[i];
-                }
-            }
-        }
-        // Supports, all slots at once.
-        let sp = self.sup;
-        let off = RAIL_BLOCKS * nb;
-        let seat = &self.seat;
-        let col = |i: usize| &seat[i * n..(i + 1) * n];
-        let sq = |i: usize| &qr[off + i * n..off + (i + 1) * n];
-        let sv = |i: usize| &vr[off + i * n..off + (i + 1) * n];
-        let (yq, zq, pq, blq, brq) = (sq(S_Y), sq(S_Z), sq(S_ROLL), sq(S_BL), sq(S_BR));
-        let (yv, zv, pv, blv, brv) = (sv(S_Y), sv(S_Z), sv(S_ROLL), sv(S_BL), sv(S_BR));
-        let lambda = &self.lambda[..n];
-        let mut fsl = f[off..off + SLOT_DOF * n].chunks_exact_mut(n);
-        let (fy, fz, fp, fbl, fbr) = (
-            fsl.next().expect("slot forces"),
-            fsl.next().expect("slot forces"),
-            fsl.next().expect("slot forces"),
-            fsl.next().expect("slot forces"),
-            fsl.next().expect("slot forces"),
-        );
-        // Sleeper and ballast forces not involving the rails.
-        for s in 0..n {
-            // NOTE: Eq. 19 F_ysb: shoulder at the sleeper bottom (0, +b_s).
-            let fsh = sp.ksh * (yq[s] - sp.hs * pq[s]) + sp.csh * (yv[s] - sp.hs * pv[s]);
-            // NOTE: Eqs. 20–21 F_zb: sleeper bottom points (∓d_b, +b_s) to the ballast bodies.
-            let fl =
-                sp.kb * (zq[s] - sp.db * pq[s] - blq[s]) + sp.cb * (zv[s] - sp.db * pv[s] - blv[s]);
-            let fr =
-                sp.kb * (zq[s] + sp.db * pq[s] - brq[s]) + sp.cb * (zv[s] + sp.db * pv[s] - brv[s]);
-            // NOTE: Eqs. 22–23: F_zLR across, F_zg subgrade, F_zf + F_zr neighbours (λ_m·k).
-            let flr = sp.kw * (blq[s] - brq[s]) + sp.cw * (blv[s] - brv[s]);
-            let gk = sp.kf + lambda[s] * sp.kw;
-            let gc = sp.cf + lambda[s] * sp.cw;
-            fy[s] = -fsh;
-            fz[s] = -(fl + fr);
-            fp[s] = sp.hs * fsh + sp.db * (fl - fr);
-            fbl[s] = fl - flr - gk * blq[s] - gc * blv[s];
-            fbr[s] = fr + flr - gk * brq[s] - gc * brv[s];
-        }
-        // Fasteners, per rail.
-        let mut fr_it = self.seat_force.chunks_exact_mut(n);
-        for side in 0..2 {
-            let sg = if side == 0 { -1.0 } else { 1.0 };
-            let sdr = sg * sp.dr;
-            let o = side * 3;
-            let (zr, vzr) = (col(2 * (o + DIR_Z)), col(2 * (o + DIR_Z) + 1));
-            let (yr, vyr) = (col(2 * (o + DIR_Y)), col(2 * (o + DIR_Y) + 1));
-            let (pr, vpr) = (col(2 * (o + DIR_ROLL)), col(2 * (o + DIR_ROLL) + 1));
-            let rz = fr_it.next().expect("seat forces");
-            let ry = fr_it.next().expect("seat forces");
-            let rp = fr_it.next().expect("seat forces");
-            for s in 0..n {
-                // NOTE: the two vertical reaction points (±b, a) → (σd_r ± b, −b_s), each kv/2,
-                // combine into a seat force kv·e₁ and moment kv·b²·e₂ with
-                // e₁ = z_r − Z − σd_r·Φ, e₂ = φ_r − Φ; the lateral pad acts on the foot,
-                // e₃ = y_r − a·φ_r − (Y + b_s·Φ).
-                let e1 = zr[s] - zq[s] - sdr * pq[s];
-                let de1 = vzr[s] - zv[s] - sdr * pv[s];
-                let e2 = pr[s] - pq[s];
-                let de2 = vpr[s] - pv[s];
-                let e3 = yr[s] - sp.foot_a * pr[s] - yq[s] - sp.hs * pq[s];
-                let de3 = vyr[s] - sp.foot_a * vpr[s] - yv[s] - sp.hs * pv[s];
-                let fv = sp.kv * e1 + sp.cv * de1;
-                let mr = sp.kv_b2 * e2 + sp.cv_b2 * de2;
-                let fl = sp.kh * e3 + sp.ch * de3;
-                rz[s] = -fv;
-                ry[s] = -fl;
-                rp[s] = sp.foot_a * fl - mr;
-                fy[s] += fl;
-                fz[s] += fv;
-                fp[s] += sdr * fv + mr + sp.hs * fl;
-            }
-        }
-        // Seat forces back onto the rail modes (transpose of the gather).
-        for blk in 0..RAIL_BLOCKS {
-            let o = blk * nb;
-            let fr = &self.seat_force[blk * n..(blk + 1) * n];
-            for &(slot0, pos0, len) in &self.layout.runs {
-                let g = &self.layout.g[pos0..pos0 + len];
-                let (fm, fs) = (&mut f[o + pos0..o + pos0 + len], &fr[slot0..slot0 + len]);
-                for i in 0..len {
-                    fm[i] += g[i] * fs[i];
-                }
-            }
-        }
-    }
-}
-
 #[test]
-fn mv_bits() {
+fn the_dispatched_kernels_give_the_bits_of_the_baseline_build() {
+    // The hot kernels run as AVX2 code where the CPU has it (`forces.rs`, CPU dispatch); they
+    // must give the same bits as the baseline (SSE2) compilation, so that results do not depend
+    // on the machine. Default track, random state with exact zeros of both signs, random loads,
+    // at several times (shape phases).
     let m = Model::default_model().track;
     let mut tr = default_track(m.window.sleepers_per_ring, m.window.mode_cutoff_per_nyquist);
     let mut rng = Lcg(7);
     let (mut q, v) = random_state(&tr, &mut rng);
     for (i, x) in q.iter_mut().enumerate() {
-        if i % 3 == 0 {
-            *x = 0.0;
-        }
-        if i % 7 == 0 {
-            *x = -0.0;
+        if i % 5 == 0 {
+            *x = if i % 2 == 0 { 0.0 } else { -0.0 };
         }
     }
-    let nd = tr.ring_dof;
-    let mut f = vec![0.0; nd];
-    let mut g = vec![0.0; nd];
-    tr.internal_forces(&q[..nd], &v[..nd], &mut f);
-    tr.internal_forces_ref(&q[..nd], &v[..nd], &mut g);
-    let nbad = f
-        .iter()
-        .zip(&g)
-        .filter(|(a, b)| a.to_bits() != b.to_bits())
-        .count();
-    let (i, a, b) = f
-        .iter()
-        .zip(&g)
-        .enumerate()
-        .find(|(_, (a, b))| a.to_bits() != b.to_bits())
-        .map(|(i, (a, b))| (i, *a, *b))
-        .unwrap_or((0, 0.0, 0.0));
-    assert_eq!(nbad, 0, "first {i}: {a} vs {b}");
+    let loads = random_loads(&mut rng);
+    let n = tr.n_dof();
+    let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+    for k in 0..5 {
+        let t = 0.0123 * k as f64;
+        let (mut a1, mut a2) = (vec![0.0; n], vec![0.0; n]);
+        tr.accelerations(t, &q, &v, &loads, &mut a1);
+        super::forces::baseline::accelerations(&mut tr, &q, &v, &loads, &mut a2);
+        assert!(same(&a1, &a2), "accelerations at t = {t}");
+        let (mut m1, mut m2) = (PerWheel::default(), PerWheel::default());
+        tr.rail_motion(t, &q, &v, &mut m1);
+        super::forces::baseline::rail_motion(&tr, &q, &v, &mut m2);
+        for ws in 0..4 {
+            for side in 0..2 {
+                let (x, y) = (m1[ws][side], m2[ws][side]);
+                let bits =
+                    |r: RailMotion| [r.y, r.z, r.roll, r.vy, r.vz, r.vroll].map(f64::to_bits);
+                assert_eq!(
+                    bits(x),
+                    bits(y),
+                    "rail motion at t = {t}, wheelset {ws}, side {side}"
+                );
+            }
+        }
+    }
 }
