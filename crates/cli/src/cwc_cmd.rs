@@ -118,6 +118,15 @@ pub fn run_request(a: &Request) -> anyhow::Result<()> {
     if let Some(dir) = a.out {
         crate::results_dir::check_out_dir(dir)?;
     }
+    if !a.model.track.alignment.is_tangent() && a.aq_ms2 != 0.0 {
+        // The curve gives its own a_q at every speed; a second one would count twice.
+        return Err(BadInput(format!(
+            "--aq-ms2: {} m/s² given, but the model's track.alignment is a curve, which gives a_q \
+             at every speed: give one of the two (--aq-ms2 0 with the curve, or a tangent model)",
+            a.aq_ms2
+        ))
+        .into());
+    }
     let clock = Instant::now();
     let mut points = Vec::new();
     for &v in a.speeds_kmh {
@@ -158,6 +167,14 @@ fn print_table(model: &Model, a: &Request, points: &[Point], wall_s: f64) {
         a.u_max_ms,
         model.name
     );
+    if let xwind_solver::model::Alignment::Curve(c) = &model.track.alignment {
+        outln!(
+            "  on a {:?} curve (track.alignment): its a_q = V²/R − g·h/1.5 m at each speed acts \
+             toward the outer rail ({})",
+            c.direction,
+            serde_json::to_string(c).unwrap_or_default()
+        );
+    }
     if model.aero.estimate {
         outln!(
             "  NOTE: aerodynamic coefficients '{}' are an ESTIMATE, not measured data.",
@@ -229,7 +246,7 @@ fn csv(a: &Request, points: &[Point]) -> String {
 }
 
 fn manifest(model: &Model, a: &Request, points: &[Point], wall_s: f64) -> serde_json::Value {
-    serde_json::json!({
+    let mut m = serde_json::json!({
         "command": a.command,
         "method": "quasi_static",
         "method_note": method_note(),
@@ -260,5 +277,11 @@ fn manifest(model: &Model, a: &Request, points: &[Point], wall_s: f64) -> serde_
         "points": points.len(),
         "wall_s": wall_s,
         "time_per_point_ms": points.iter().map(|p| p.time_ms).collect::<Vec<_>>(),
-    })
+    });
+    // A curve's a_q acts at every speed beside `a_q_ms2` (written only on a curve, so that the
+    // manifests of tangent models are as before).
+    if !model.track.alignment.is_tangent() {
+        m["inputs"]["alignment"] = serde_json::json!(model.track.alignment);
+    }
+    m
 }

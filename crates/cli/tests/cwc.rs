@@ -163,3 +163,70 @@ fn a_sweep_file_with_the_quasi_static_method_gives_the_cwc_commands_curve() {
     assert_eq!(out.status.code(), Some(2));
     assert!(stderr(&out).contains("wind.kind"), "{}", stderr(&out));
 }
+
+#[test]
+fn on_a_curve_the_quasi_static_curve_takes_the_curves_a_q_at_every_speed() {
+    // A model whose track.alignment is a left curve with a_q = 1 m/s² (cant 110 mm): with the wind
+    // from the left (from the inside) its critical winds equal the tangent model's with
+    // `--aq-ms2 1` (the library's, to 1e-3 m/s); both at once are refused (exit code 2).
+    let dir = tempdir("cwc-curve");
+    let mut model = xwind_solver::Model::default_model();
+    model.track.alignment = serde_json::from_str(
+        r#"{ "kind": "curve", "direction": "left", "cant_mm": 110, "a_q_ms2": 1.0 }"#,
+    )
+    .unwrap();
+    let file = dir.join("curve.json");
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(&file, serde_json::to_string(&model).unwrap()).unwrap();
+    let run = |extra: &[&str]| {
+        xwind()
+            .args(["cwc", "--method", "quasi-static", "--speeds-kmh", "250,350"])
+            .args(["--angles-deg", "90", "--u-max-ms", "45", "--model"])
+            .arg(&file)
+            .args(extra)
+            .arg("--out")
+            .arg(dir.join("out"))
+            .output()
+            .unwrap()
+    };
+    let out = run(&[]);
+    ok(&out);
+    assert!(String::from_utf8_lossy(&out.stdout).contains("curve (track.alignment)"));
+    let csv = std::fs::read_to_string(dir.join("out/cwc_quasi_static.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let tangent = xwind_solver::Model::default_model();
+    let mut n = 0;
+    for l in lines {
+        let r: Vec<&str> = l.split(',').collect();
+        let v: f64 = r[col("vehicle_speed_kmh")].parse().unwrap();
+        let u: f64 = r[col("critical_wind_ms")].parse().unwrap();
+        let lib = xwind_solver::quasi_static_critical_wind(&tangent, v, 90.0, 1.0, 0.9, 45.0)
+            .unwrap()
+            .expect("reached with a_q = 1");
+        let plain = xwind_solver::quasi_static_critical_wind(&tangent, v, 90.0, 0.0, 0.9, 45.0)
+            .unwrap()
+            .unwrap_or(45.0);
+        assert!((u - lib).abs() < 1e-3, "{v} km/h: {u} vs {lib}");
+        assert!(
+            u < plain - 3.0,
+            "{v} km/h: the curve lowers it ({u} vs tangent {plain})"
+        );
+        n += 1;
+    }
+    assert_eq!(n, 2);
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("out/manifest.json")).unwrap())
+            .unwrap();
+    assert_eq!(manifest["inputs"]["alignment"]["kind"], "curve");
+    let both = run(&["--aq-ms2", "0.5"]);
+    assert_eq!(both.status.code(), Some(2));
+    let err = stderr(&both);
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(
+        err.contains("--aq-ms2") && err.contains("track.alignment"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -27,7 +27,10 @@
 //!   of mass of the dynamic solver, without the ramp-in of Eq. 26), on the car body; an
 //!   uncompensated lateral acceleration a_q as an inertia force m_k·a_q on every body, wheelsets
 //!   included, **toward leeward** (the wind blowing from the inside of the curve, EN's worst case;
-//!   negative a_q: toward windward; with no wind, toward +y).
+//!   negative a_q: toward windward; with no wind, toward +y). On a curve (`track.alignment`) the
+//!   curve's own a_q = V²/R − g·h/1.5 m at each speed acts as well, toward its outer rail, so that
+//!   wind from the inside unloads the inner wheels further (the vertical loads' +1 % from the cant
+//!   is left out: see `curve_lateral_acceleration`).
 //! - **Split between the running gears.** The car body is one rigid body on two secondary
 //!   suspensions, so its statics splits the aerodynamic loads: lateral F_y,1 = F_y/2 + M_z/(2·l_c),
 //!   F_y,2 = F_y/2 − M_z/(2·l_c); vertical (down) F_z,1 = F_z/2 − M_y/(2·l_c), F_z,2 = F_z/2 + M_y/(2·l_c),
@@ -55,7 +58,7 @@ use serde::Serialize;
 
 use crate::aero::{relative_wind, Aero, BodyLoads};
 use crate::error::{Checker, InputError};
-use crate::model::Model;
+use crate::model::{Alignment, CurveDirection, Model};
 use crate::roots::Illinois;
 use crate::scenario::Scenario;
 use crate::vehicle::element::Law;
@@ -236,6 +239,8 @@ fn check_point(
 /// The static model of one vehicle: its suspension elements and its aerodynamics.
 struct Balance {
     vehicle: Vehicle,
+    /// The track's alignment (`track.alignment`): on a curve its a_q acts too.
+    alignment: Alignment,
     aero: Aero,
     /// Half distance of the contact points (nominal rolling circles), m.
     b: f64,
@@ -257,6 +262,7 @@ impl Balance {
             })
             .collect();
         Balance {
+            alignment: model.track.alignment.clone(),
             aero: Aero::new(&model.aero, p.carbody.cog_height_m, p.layout.car_length_m),
             b: vehicle.rolling_circle_half_spacing,
             vehicle,
@@ -365,6 +371,26 @@ impl Balance {
         (loads, lateral)
     }
 
+    /// On a curve (`track.alignment`), its uncompensated lateral acceleration at `v_kmh` in the
+    /// track frame (+y right): toward the outer rail, a_q = V²/R − g·h/1.5 m. 0 on tangent track.
+    ///
+    /// NOTE: the balance is set up in the track plane. The cant also turns a little of the
+    /// centripetal acceleration into the normal direction: g·cos θ + (V²/R)·sin θ instead of g,
+    /// +1.0 % at h = 110 mm and a_q = 1 m/s². That change of the vertical loads is left out here;
+    /// the dynamic model has it.
+    fn curve_lateral_acceleration(&self, v_kmh: f64) -> Result<f64, InputError> {
+        let Alignment::Curve(spec) = &self.alignment else {
+            return Ok(0.0);
+        };
+        let v = v_kmh / 3.6;
+        let g = spec.resolve(v)?;
+        let a_q = g.a_q(v);
+        Ok(match g.direction {
+            CurveDirection::Left => a_q,
+            CurveDirection::Right => -a_q,
+        })
+    }
+
     fn solve(
         &self,
         v_kmh: f64,
@@ -381,7 +407,7 @@ impl Balance {
         let a_lat = match windward {
             Side::Left => a_q,
             Side::Right => -a_q,
-        };
+        } + self.curve_lateral_acceleration(v_kmh)?;
         let wind = relative_wind(v_kmh / 3.6, u, alpha_deg.to_radians());
         let l: BodyLoads = self.aero.steady_loads(wind);
         let mut ext = [0.0; N_DOF];

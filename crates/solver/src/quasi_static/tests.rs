@@ -1,4 +1,5 @@
 use super::*;
+use crate::model::{Alignment, CurveDirection};
 
 fn crh() -> Model {
     Model::default_model()
@@ -173,4 +174,55 @@ fn bad_input_names_the_key_and_the_range() {
     assert_eq!(e.key, "u_max_ms");
     let e = quasi_static_critical_wind(&m, 5.0, 90.0, 0.0, 0.9, 60.0).unwrap_err();
     assert_eq!(e.key, "vehicle_speed_kmh");
+}
+
+#[test]
+fn a_curve_acts_through_its_uncompensated_acceleration_toward_the_outer_rail() {
+    // A curve in `track.alignment` gives the balance its a_q = V²/R − g·h/1.5 m at the speed,
+    // toward the outer rail. Reference: the tangent model with that a_q given explicitly
+    // (toward leeward when the wind blows from the inside, toward windward from the outside);
+    // and the wheel-load sum against the static one. Tolerance 1e-9 (the curve's a_q is
+    // recomputed from the radius it resolves to).
+    let (v, u, alpha) = (300.0, 20.0, 90.0); // wind from the left
+    let curve = |direction, a_q| {
+        let mut m = crh();
+        m.track.alignment = Alignment::Curve(crate::model::CurveSpec {
+            direction,
+            radius_m: None,
+            cant_mm: Some(110.0),
+            a_q_ms2: Some(a_q),
+        });
+        m
+    };
+    let close = |a: &QuasiStatic, b: &QuasiStatic, what: &str| {
+        for g in 0..2 {
+            assert!(
+                (a.unloading[g] - b.unloading[g]).abs() < 1e-9,
+                "{what}: gear {g}: {} vs {}",
+                a.unloading[g],
+                b.unloading[g]
+            );
+        }
+        for (x, y) in a.wheel_loads_n.iter().zip(&b.wheel_loads_n) {
+            assert!((x - y).abs() < 1e-6, "{what}: wheel load {x} vs {y} N");
+        }
+    };
+    // Left curve, wind from the left: from the inside, a_q toward leeward.
+    let inside = quasi_static(&curve(CurveDirection::Left, 1.0), v, u, alpha, 0.0).unwrap();
+    let explicit = quasi_static(&crh(), v, u, alpha, 1.0).unwrap();
+    close(&inside, &explicit, "wind from the inside");
+    // Right curve, wind from the left: from the outside, a_q toward windward.
+    let outside = quasi_static(&curve(CurveDirection::Right, 1.0), v, u, alpha, 0.0).unwrap();
+    let explicit = quasi_static(&crh(), v, u, alpha, -1.0).unwrap();
+    close(&outside, &explicit, "wind from the outside");
+    // Physically: from the inside the windward wheels unload more than on tangent track, from
+    // the outside less; the total vertical load stays the car's weight.
+    let tangent = quasi_static(&crh(), v, u, alpha, 0.0).unwrap();
+    assert!(inside.unloading[0] > tangent.unloading[0] + 0.05);
+    assert!(outside.unloading[0] < tangent.unloading[0] - 0.05);
+    let total = |r: &QuasiStatic| r.wheel_loads_n.iter().sum::<f64>();
+    assert!((total(&inside) - total(&tangent)).abs() < 1e-6 * total(&tangent));
+    // A balanced curve (a_q = 0) is tangent track.
+    let balanced = quasi_static(&curve(CurveDirection::Left, 0.0), v, u, alpha, 0.0).unwrap();
+    close(&balanced, &tangent, "balanced curve");
 }
