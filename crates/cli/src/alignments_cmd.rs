@@ -11,7 +11,7 @@ use xwind_sweep::{
 
 use crate::args::SweepArgs;
 use crate::error::BadInput;
-use crate::sweep_cmd::{fmt_ms, run_spec, sweep_error};
+use crate::sweep_cmd::{fmt_ms, run_spec, run_sub_sweep_shard, sweep_error, write_sub_sweep_order};
 
 /// The alignments of a sharded sweep over alignments, in the sweep file's order
 /// (`alignments/order.json`): what `xwind merge` reads to merge every alignment and write
@@ -58,12 +58,11 @@ pub(crate) fn run_alignments_shard(
     shard: Shard,
 ) -> anyhow::Result<()> {
     crate::results_dir::check_out_dir(out)?;
-    let order = out.join(ALIGNMENTS_DIR).join(ALIGNMENT_ORDER_FILE);
-    std::fs::create_dir_all(out.join(ALIGNMENTS_DIR))?;
-    let text = serde_json::to_string(&spec.alignments)? + "\n";
-    if std::fs::read_to_string(&order).ok().as_deref() != Some(text.as_str()) {
-        xwind_sweep::layout::write_atomic(&order, &text).map_err(sweep_error)?;
-    }
+    write_sub_sweep_order(
+        &out.join(ALIGNMENTS_DIR),
+        ALIGNMENT_ORDER_FILE,
+        &spec.alignments,
+    )?;
     for (i, al) in spec.alignments.iter().enumerate() {
         let dir = alignment_dir(out, al);
         eprintln!(
@@ -72,16 +71,11 @@ pub(crate) fn run_alignments_shard(
             i + 1,
             spec.alignments.len(),
         );
-        run_spec(
+        run_sub_sweep_shard(
             &with_alignment(spec, al),
-            &a.file,
+            a,
             &shard_dir(&dir, &shard),
-            a.jobs,
-            a.fresh,
-            a.repair,
-            a.quiet,
-            false,
-            Some(shard),
+            shard,
         )?;
     }
     Ok(())

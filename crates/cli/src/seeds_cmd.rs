@@ -10,7 +10,7 @@ use xwind_sweep::{
 
 use crate::args::SweepArgs;
 use crate::error::BadInput;
-use crate::sweep_cmd::{fmt_ms, run_spec, sweep_error};
+use crate::sweep_cmd::{fmt_ms, run_spec, run_sub_sweep_shard, sweep_error, write_sub_sweep_order};
 
 /// A turbulent sweep over its seeds: one sweep per seed into `out/seeds/seed-<n>/`, then
 /// `out/seeds.json` with the quantiles over the seeds ([`xwind_sweep::seeds`]).
@@ -53,12 +53,7 @@ pub(crate) fn run_seeds_shard(
     shard: Shard,
 ) -> anyhow::Result<()> {
     crate::results_dir::check_out_dir(out)?;
-    let order = out.join("seeds").join(SEED_ORDER_FILE);
-    std::fs::create_dir_all(out.join("seeds"))?;
-    let text = serde_json::to_string(&spec.seeds)? + "\n";
-    if std::fs::read_to_string(&order).ok().as_deref() != Some(text.as_str()) {
-        xwind_sweep::layout::write_atomic(&order, &text).map_err(sweep_error)?;
-    }
+    write_sub_sweep_order(&out.join("seeds"), SEED_ORDER_FILE, &spec.seeds)?;
     for (i, &seed) in spec.seeds.iter().enumerate() {
         eprintln!(
             "xwind: seed {seed} ({} of {}), shard {}",
@@ -68,17 +63,7 @@ pub(crate) fn run_seeds_shard(
         );
         let s = with_seed(spec, seed);
         let dir = shard_dir(&seed_dir(out, seed), &shard);
-        run_spec(
-            &s,
-            &a.file,
-            &dir,
-            a.jobs,
-            a.fresh,
-            a.repair,
-            a.quiet,
-            false,
-            Some(shard),
-        )?;
+        run_sub_sweep_shard(&s, a, &dir, shard)?;
     }
     Ok(())
 }

@@ -488,3 +488,42 @@ pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
     }
     Ok(())
 }
+
+/// Write the order file of a sweep made of sub-sweeps (`seeds/`, `alignments/`): the JSON of
+/// `list` into `dir/file`, created when missing and left untouched when it already holds it (a
+/// shard rewrites nothing another shard wrote).
+pub fn write_sub_sweep_order<T: serde::Serialize>(
+    dir: &Path,
+    file: &str,
+    list: &[T],
+) -> anyhow::Result<()> {
+    std::fs::create_dir_all(dir)?;
+    let order = dir.join(file);
+    let text = serde_json::to_string(list)? + "\n";
+    if std::fs::read_to_string(&order).ok().as_deref() != Some(text.as_str()) {
+        xwind_sweep::layout::write_atomic(&order, &text).map_err(sweep_error)?;
+    }
+    Ok(())
+}
+
+/// Run shard `shard` of the sub-sweep `spec` into `dir` with the command's options (no figures:
+/// they are drawn at the merge).
+pub fn run_sub_sweep_shard(
+    spec: &SweepSpec,
+    a: &SweepArgs,
+    dir: &Path,
+    shard: Shard,
+) -> anyhow::Result<()> {
+    run_spec(
+        spec,
+        &a.file,
+        dir,
+        a.jobs,
+        a.fresh,
+        a.repair,
+        a.quiet,
+        false,
+        Some(shard),
+    )?;
+    Ok(())
+}
