@@ -98,15 +98,25 @@ pub fn run(a: ReproduceArgs) -> anyhow::Result<()> {
         outln!("\n{}: {}", name, spec.description);
         let dir = out.join(name);
         let src = PathBuf::from(format!("sweeps/{name}.json (built in)"));
+        // Fig. 12 is drawn below in both layouts (the paper one draws the screen figures too).
+        let paper_layout = matches!(name, "fig12a" | "fig12b");
         let report = crate::sweep_cmd::run_spec(
-            &spec, &src, &dir, a.jobs, a.fresh, false, a.quiet, true, None,
+            &spec,
+            &src,
+            &dir,
+            a.jobs,
+            a.fresh,
+            false,
+            a.quiet,
+            !paper_layout,
+            None,
         )?;
         if let SweepOutput::Boundaries(b) = &report.output {
             let csv = dir.join(xwind_sweep::export::BOUNDARIES_CSV_FILE);
             xwind_sweep::layout::write_atomic(&csv, &b.to_tidy_csv())?;
         }
-        if matches!(name, "fig12a" | "fig12b") {
-            // The journal layout of Fig. 12 (85 mm, 7–9 pt) beside the screen figure.
+        if paper_layout {
+            // The journal layout of Fig. 12 (85 mm, 7–9 pt) beside the screen figures.
             let paper = xwind_plot::PlotOptions {
                 style: xwind_plot::FigureStyle::Paper,
                 ..Default::default()

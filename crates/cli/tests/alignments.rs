@@ -151,27 +151,26 @@ fn xwind_simulate_on_a_curve_names_the_inner_and_outer_side() {
     );
     let file = dir.join("curve.json");
     std::fs::write(&file, m.to_string()).unwrap();
-    let run = |json: bool| {
-        let mut c = xwind();
-        c.args([
-            "simulate",
-            "--track",
-            "rigid",
-            "--speed-kmh",
-            "300",
-            "--wind-ms",
-            "20",
-        ])
-        .args(["--angle-deg", "90", "--duration-s", "0.5", "--model"])
-        .arg(&file);
-        if json {
-            c.arg("--json");
-        }
-        let o = c.output().unwrap();
+    let run = |extra: &[&str]| {
+        let o = xwind()
+            .args([
+                "simulate",
+                "--track",
+                "rigid",
+                "--speed-kmh",
+                "300",
+                "--wind-ms",
+                "20",
+            ])
+            .args(["--angle-deg", "90", "--duration-s", "0.5", "--model"])
+            .arg(&file)
+            .args(extra)
+            .output()
+            .unwrap();
         ok(&o);
         String::from_utf8_lossy(&o.stdout).to_string()
     };
-    let s: serde_json::Value = serde_json::from_str(&run(true)).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&run(&["--json"])).unwrap();
     assert_eq!(s["curve"]["wind_from"], "outside");
     // EN's running-gear unloading judges the windward side: the left, outer one.
     let place = s["criteria"]["running_gear_unloading"]["where"]
@@ -185,27 +184,13 @@ fn xwind_simulate_on_a_curve_names_the_inner_and_outer_side() {
         "{place}"
     );
     // A filtered run names the sides of its raw criteria too.
-    let mut c = xwind();
-    c.args([
-        "simulate",
-        "--track",
-        "rigid",
-        "--speed-kmh",
-        "300",
-        "--wind-ms",
-        "20",
-    ])
-    .args(["--angle-deg", "90", "--duration-s", "0.5", "--json"])
-    .args(["--criteria-filter", "en14363", "--model"])
-    .arg(&file);
-    let o = c.output().unwrap();
-    ok(&o);
-    let f: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let f: serde_json::Value =
+        serde_json::from_str(&run(&["--json", "--criteria-filter", "en14363"])).unwrap();
     let raw = f["criteria_raw"]["running_gear_unloading"]["where"]
         .as_str()
         .unwrap();
     assert!(raw.ends_with(" L side (outer)"), "{raw}");
-    let text = run(false);
+    let text = run(&[]);
     assert!(
         text.contains(
             "inner side right, wind from the outside: the windward wheels are the outer ones"
