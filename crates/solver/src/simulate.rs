@@ -311,6 +311,7 @@ impl Run {
                 bodies: &sys.vehicle.bodies,
                 steady_window_s: options.steady_window_s,
                 steady_tolerance: options.steady_tolerance,
+                transition: sys.transition.as_ref(),
             },
         );
 
@@ -352,7 +353,14 @@ impl Run {
         let mut settle = options
             .settle
             .filter(|_| self.steady_wind && !pause_at_wind)
-            .map(|rule| SettleWatch::new(rule, options.dt_s, scenario.wind_entry_s));
+            .map(|rule| {
+                // NOTE (transition): nothing settles before the whole vehicle is in the curve.
+                let from = match &self.sys.transition {
+                    Some(tr) => scenario.wind_entry_s.max(tr.time_in_curve()),
+                    None => scenario.wind_entry_s,
+                };
+                SettleWatch::new(rule, options.dt_s, from)
+            });
         loop {
             if pause_at_wind && self.sys.wind_ramp(self.st.t + self.zhai.dt) > 0.0 {
                 self.paused = true;

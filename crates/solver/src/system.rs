@@ -40,7 +40,13 @@ pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem,
     )?;
     let mut vehicle = Vehicle::new(&model.vehicle);
     // NOTE (curve): a curve changes the body forces and the elements' reference poses only.
-    let curve = crate::curve::from_model(model, scenario.speed_ms())?;
+    let mut curve = crate::curve::from_model(model, scenario.speed_ms())?;
+    // NOTE (transition): a run entering the curve through a transition starts on tangent track;
+    // its frames are placed at every evaluation (`crate::curve::transition`).
+    let transition = crate::curve::transition_from_model(model, curve, &vehicle);
+    if transition.is_some() {
+        curve = None;
+    }
     if let Some(c) = &curve {
         c.apply(&mut vehicle);
     }
@@ -74,6 +80,7 @@ pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem,
     );
     sys.wind_scenario = model.wind.clone();
     sys.curve = curve;
+    sys.transition = transition;
     sys.set_wind(scenario);
     Ok(sys)
 }
@@ -179,6 +186,11 @@ pub struct CoupledSystem {
     pub speed: f64,
     /// The curve the vehicle runs on (`None`: tangent track); its yaw rate enters the creepages.
     pub curve: Option<crate::curve::Curve>,
+    /// The transition into the curve the run starts before (`None`: none; `curve` is then the
+    /// circular curve or tangent track, and `None` while a transition is run).
+    pub transition: Option<crate::curve::transition::Transition>,
+    /// On a transition, each wheelset's frame yaw rate at the last evaluation, rad/s.
+    frame_yaw_rate: [f64; 4],
     /// Whether creep forces act (false in the static solve).
     pub creep_on: bool,
     /// Full contact scan every this many evaluations (tracked in between); 1 = always scan.
@@ -274,6 +286,8 @@ impl CoupledSystem {
             wind_field: None,
             speed,
             curve: None,
+            transition: None,
+            frame_yaw_rate: [0.0; 4],
             creep_on: true,
             contact_scan_interval: CONTACT_SCAN_INTERVAL,
             evals: 0,
@@ -338,6 +352,8 @@ impl CoupledSystem {
             v5.copy_from_slice(&v[r.clone()]);
             if let Some(c) = &self.curve {
                 v5[dof::YAW] += c.yaw_rate();
+            } else if self.transition.is_some() {
+                v5[dof::YAW] += self.frame_yaw_rate[w];
             }
             // NOTE: while every evaluation scans (the static solve), a contact is a function of
             // its inputs alone, so a wheelset whose inputs are bit for bit those of its last
@@ -416,7 +432,20 @@ impl Dynamics for CoupledSystem {
     fn eval(&mut self, t: f64, q: &[f64], v: &[f64], y: &[f64], a: &mut [f64], ydot: &mut [f64]) {
         self.update_rail_motion(t, q, v);
         let mut force = self.force;
-        self.vehicle.forces(q, v, y, &mut force, ydot);
+        if let Some(tr) = &self.transition {
+            self.frame_yaw_rate = crate::curve::transition::vehicle_forces(
+                tr,
+                t,
+                &mut self.vehicle,
+                q,
+                v,
+                y,
+                &mut force,
+                ydot,
+            );
+        } else {
+            self.vehicle.forces(q, v, y, &mut force, ydot);
+        }
         self.vehicle.add_gyroscopic(self.speed, v, &mut force);
         self.contact_forces(q, v, &mut force);
         let (w, on) = match &self.wind_field {

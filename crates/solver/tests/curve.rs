@@ -22,6 +22,8 @@ fn curve(
         radius_m: radius,
         cant_mm,
         a_q_ms2: a_q,
+        transition_m: None,
+        start_before_transition_m: None,
     })
 }
 

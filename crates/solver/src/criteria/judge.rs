@@ -51,6 +51,9 @@ pub struct JudgeSetup<'a> {
     pub steady_window_s: f64,
     /// Tolerance of the steady block's settled rule.
     pub steady_tolerance: f64,
+    /// The transition into the curve the run starts before, if any: the point of no return
+    /// takes the car body's body force where it is at each time.
+    pub transition: Option<&'a crate::curve::transition::Transition>,
 }
 
 /// Monitors, derailment detector and peaks of one run.
@@ -72,6 +75,9 @@ pub struct Judge {
     /// On a curve, the body force per unit mass in the track frame (lateral, vertical), m/s²:
     /// the point of no return is judged against it ([`RockingBody::under_body_force`]).
     body_force: Option<(f64, f64)>,
+    /// On a transition, where the car body is at each time (its body force replaces
+    /// `body_force`).
+    transition: Option<crate::curve::transition::Transition>,
     p0: [[f64; 2]; 4],
     windward: Option<usize>,
     steady: SteadyTracker,
@@ -146,6 +152,7 @@ impl Judge {
                 .ok()
                 .flatten()
                 .map(|c| c.body_acceleration()),
+            transition: s.transition.cloned(),
             p0: s.p0,
             windward: s.windward,
             steady: SteadyTracker::new(s.steady_window_s, s.steady_tolerance, s.end_s, s.from_s),
@@ -231,7 +238,11 @@ impl Judge {
         let mut rocking = [None; 2];
         for (slot, &lee) in rocking.iter_mut().zip(self.detector.leeward_signs()) {
             let body = vehicle_on_leeward_rail(&self.bodies, q, v, wind, lee, self.e0);
-            *slot = Some(match self.body_force {
+            let body_force = match &self.transition {
+                Some(tr) => Some(tr.carbody_acceleration(t)),
+                None => self.body_force,
+            };
+            *slot = Some(match body_force {
                 Some((fy, fz)) => body.under_body_force(lee, fy, fz),
                 None => body,
             });

@@ -61,6 +61,22 @@ use crate::vehicle::{dof, ix, wheelset_body, Vehicle, GRAVITY, N_DOF};
 
 pub mod relax;
 pub mod sides;
+pub mod transition;
+
+/// The transition of the model's curve (`track.alignment.transition_m`) resolved into `curve`
+/// for `vehicle`, `None` without one (or on tangent track).
+pub fn transition_from_model(
+    model: &Model,
+    curve: Option<Curve>,
+    vehicle: &Vehicle,
+) -> Option<transition::Transition> {
+    let (Alignment::Curve(spec), Some(c)) = (&model.track.alignment, curve) else {
+        return None;
+    };
+    let length = spec.transition_m?;
+    let start = spec.start_before_transition_m.unwrap_or(0.0);
+    Some(transition::Transition::new(c, length, start, vehicle))
+}
 
 /// The vehicle's generalized forces at positions `q` and velocities `v` (the steady curving
 /// state's wheelset spin rates), series-damper strokes `y`, gyroscopic moments included, with the

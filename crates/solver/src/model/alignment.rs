@@ -23,9 +23,13 @@ pub const BALLASTED_MIN_RADIUS_M: f64 = 1000.0;
 pub const CANT_RANGE_MM: (f64, f64) = (0.0, 200.0);
 /// Allowed target uncompensated lateral accelerations, m/s² (negative: cant excess).
 pub const A_Q_RANGE_MS2: (f64, f64) = (-2.0, 3.0);
+/// Allowed transition lengths, m (`[min, max]`, inclusive; [`crate::curve::transition`]).
+pub const TRANSITION_RANGE_M: (f64, f64) = (10.0, 1000.0);
+/// Allowed distances of the leading wheelset before the transition at the start of a run, m.
+pub const START_BEFORE_TRANSITION_RANGE_M: (f64, f64) = (0.0, 2000.0);
 
 /// The horizontal alignment of the track (`track.alignment`; absent: `tangent`).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default, schemars::JsonSchema)]
+#[derive(Debug, Clone, PartialEq, Serialize, Default, schemars::JsonSchema)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Alignment {
     /// Straight, level track (default; results as before curves existed).
@@ -33,6 +37,23 @@ pub enum Alignment {
     Tangent,
     /// A circular curve with cant, run at constant speed from the start of the run.
     Curve(CurveSpec),
+}
+
+impl<'de> Deserialize<'de> for Alignment {
+    /// As derived, but tangent track refuses every other key (a `transition_m` or `radius_m`
+    /// beside `"kind": "tangent"` is an error naming the key, not silently dropped).
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        #[derive(Deserialize)]
+        #[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+        enum Keys {
+            Tangent {},
+            Curve(CurveSpec),
+        }
+        Ok(match Keys::deserialize(d)? {
+            Keys::Tangent {} => Alignment::Tangent,
+            Keys::Curve(c) => Alignment::Curve(c),
+        })
+    }
 }
 
 impl Alignment {
@@ -76,6 +97,16 @@ pub struct CurveSpec {
     /// (allowed −2 … 3): gives R (with `cant_mm`) or h (with `radius_m`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub a_q_ms2: Option<f64>,
+    /// Length of a transition into the curve, m (allowed 10 … 1000; absent: the run is in the
+    /// curve from its start): a clothoid (curvature rising linearly from 0 to 1/R) with a linear
+    /// cant ramp from 0 to h, on which the run starts from tangent track
+    /// ([`crate::curve::transition`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub transition_m: Option<f64>,
+    /// With `transition_m`: distance of the leading wheelset before the start of the transition at
+    /// the start of the run, m (allowed 0 … 2000; absent: 0, the leading wheelset at the start).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub start_before_transition_m: Option<f64>,
 }
 
 /// A curve resolved at a speed: radius, cant and direction.
@@ -113,6 +144,43 @@ impl CurveSpec {
         }
         if let Some(a) = self.a_q_ms2 {
             c.range("a_q_ms2", a, A_Q_RANGE_MS2.0, A_Q_RANGE_MS2.1);
+        }
+        if let Some(l) = self.transition_m {
+            c.range(
+                "transition_m",
+                l,
+                TRANSITION_RANGE_M.0,
+                TRANSITION_RANGE_M.1,
+            );
+        }
+        if let Some(d) = self.start_before_transition_m {
+            if self.transition_m.is_none() {
+                c.fail(
+                    "start_before_transition_m",
+                    "is the start before a transition: give transition_m too (without a \
+                     transition the run starts in the curve)",
+                );
+            }
+            // NOTE: a start inside the transition or the curve would need the steady state of
+            // a vehicle on a clothoid; the run starts on tangent track (all wheelsets before it).
+            if d < START_BEFORE_TRANSITION_RANGE_M.0 {
+                c.fail(
+                    "start_before_transition_m",
+                    format!(
+                        "{d} m would start the leading wheelset inside the transition; allowed \
+                         {} … {} m (the run starts on tangent track, every wheelset before the \
+                         transition)",
+                        START_BEFORE_TRANSITION_RANGE_M.0, START_BEFORE_TRANSITION_RANGE_M.1
+                    ),
+                );
+            } else {
+                c.range(
+                    "start_before_transition_m",
+                    d,
+                    START_BEFORE_TRANSITION_RANGE_M.0,
+                    START_BEFORE_TRANSITION_RANGE_M.1,
+                );
+            }
         }
     }
 
@@ -204,6 +272,8 @@ mod tests {
             radius_m: r,
             cant_mm: h,
             a_q_ms2: a,
+            transition_m: None,
+            start_before_transition_m: None,
         }
     }
 
@@ -255,5 +325,35 @@ mod tests {
             "{text}"
         );
         assert_eq!(Model::from_json(&text).unwrap(), m);
+    }
+
+    #[test]
+    fn bad_transitions_are_errors_naming_the_key_and_the_range() {
+        let with = |l: Option<f64>, d: Option<f64>| {
+            let mut m = Model::default_model();
+            let mut c = spec(Some(7000.0), Some(110.0), None);
+            c.transition_m = l;
+            c.start_before_transition_m = d;
+            m.track.alignment = Alignment::Curve(c);
+            m.validate()
+        };
+        assert!(with(Some(100.0), None).is_ok());
+        assert!(with(Some(100.0), Some(50.0)).is_ok());
+        let e = with(Some(-5.0), None).unwrap_err();
+        assert_eq!(e.key, "track.alignment.transition_m");
+        assert!(e.message.contains("[10, 1000]"), "{e}");
+        let e = with(Some(100.0), Some(-1.0)).unwrap_err();
+        assert_eq!(e.key, "track.alignment.start_before_transition_m");
+        assert!(e.message.contains("inside the transition"), "{e}");
+        assert!(e.message.contains("0 … 2000 m"), "{e}");
+        let e = with(None, Some(10.0)).unwrap_err();
+        assert_eq!(e.key, "track.alignment.start_before_transition_m");
+        assert!(e.message.contains("give transition_m"), "{e}");
+        // A transition needs a curve: tangent track takes no transition keys.
+        let text = r#"{"kind": "tangent", "transition_m": 100}"#;
+        let e = serde_json::from_str::<Alignment>(text).unwrap_err();
+        assert!(e.to_string().contains("transition_m"), "{e}");
+        let tangent = serde_json::from_str::<Alignment>(r#"{"kind": "tangent"}"#).unwrap();
+        assert_eq!(tangent, Alignment::Tangent);
     }
 }

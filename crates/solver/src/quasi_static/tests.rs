@@ -191,6 +191,8 @@ fn a_curve_acts_through_its_uncompensated_acceleration_toward_the_outer_rail() {
             radius_m: None,
             cant_mm: Some(110.0),
             a_q_ms2: Some(a_q),
+            transition_m: None,
+            start_before_transition_m: None,
         });
         m
     };
