@@ -100,6 +100,13 @@ fn a_run_through_a_transition_settles_in_the_circular_curves_steady_state() {
     let m = model(alignment(CurveDirection::Right, Some(40.0), Some(2.0)));
     let (mut sys, zhai, mut st) = start(&m);
     let (p, y) = mean_state(&mut sys, &zhai, &mut st, 8.0, 10.0);
+    let ep = (0..8).map(|i| (p[i] / eq.wheel_loads[i] - 1.0).abs());
+    let ey = (0..4).map(|w| (y[w] / y_ref[w] - 1.0).abs());
+    println!(
+        "largest deviation: wheel load {:.2e}, wheelset offset {:.2e}",
+        ep.fold(0.0, f64::max),
+        ey.fold(0.0, f64::max)
+    );
     for i in 0..8 {
         let e = (p[i] - eq.wheel_loads[i]) / eq.wheel_loads[i];
         assert!(
@@ -165,6 +172,11 @@ fn on_the_ramp_the_lateral_force_follows_the_analytic_uncompensated_acceleration
         n += 1;
     }
     assert!(n > 20_000, "{n} steps on the linear part");
+    println!(
+        "body force within {worst:.2e} m/s²; mean rail force {:.0} N vs {:.0} N",
+        rail_sum / n as f64,
+        body_sum / n as f64
+    );
     assert!(worst < 0.004, "body force off the analytic by {worst} m/s²");
     let e = (rail_sum - body_sum) / body_sum;
     assert!(
@@ -312,4 +324,44 @@ fn measure_lateral_force_on_the_ramp() {
             );
         }
     }
+}
+
+#[test]
+fn simulate_through_a_transition_unloads_the_inner_wheels_by_the_curves_load_transfer() {
+    // Reference: the circular curve's steady inner-wheel unloading (P0 − P)/P0 against the
+    // tangent P0 (the criteria's static loads). A `simulate` run without wind through a 150 m
+    // transition (cant rate V·h/L = 37 mm/s; criteria from 0.2 s, 5 s: every body in the curve
+    // from 3.1 s) unloads the inner wheels by at least that, less 2 %: it reaches the steady
+    // state and sways about it. Measured 0.158 against 0.128: the entry's overshoot stays below
+    // 1.5 times the steady value (on a 40 m ramp, 139 mm/s, it is 3.2 times: 0.41 at w1 R). The
+    // most unloaded wheel is an inner (right) one.
+    let circ = model(alignment(CurveDirection::Right, None, None));
+    let mut sys = build_system(&circ, &scenario()).unwrap();
+    let eq = static_equilibrium(&mut sys, 0.0).unwrap();
+    let tangent = Model::default_model().with_track(TrackKind::Rigid);
+    let mut tsys = build_system(&tangent, &scenario()).unwrap();
+    let p0 = static_equilibrium(&mut tsys, 0.0).unwrap().wheel_loads;
+    let steady = (0..4)
+        .map(|w| (p0[2 * w + 1] - eq.wheel_loads[2 * w + 1]) / p0[2 * w + 1])
+        .fold(0.0, f64::max);
+    let m = model(alignment(CurveDirection::Right, Some(150.0), Some(2.0)));
+    let sc = Scenario {
+        wind_entry_s: 0.2,
+        duration_s: 5.0,
+        ..scenario()
+    };
+    let out = xwind_solver::simulate(&m, &sc, &xwind_solver::Options::default()).unwrap();
+    let u = &out.summary.criteria["unloading"];
+    let value = u.value.unwrap();
+    println!("steady {steady:.4}, run {value:.4} at {:?}", u.location);
+    assert!(
+        value > 0.98 * steady && value < 1.5 * steady,
+        "{value} vs {steady}"
+    );
+    assert!(
+        u.location.as_deref().unwrap().ends_with('R'),
+        "{:?}",
+        u.location
+    );
+    assert!(out.summary.curve.is_none());
 }
