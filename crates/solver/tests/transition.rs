@@ -365,3 +365,81 @@ fn simulate_through_a_transition_unloads_the_inner_wheels_by_the_curves_load_tra
     );
     assert!(out.summary.curve.is_none());
 }
+
+#[test]
+fn on_the_ballasted_track_a_run_through_a_transition_reaches_the_circular_curves_run() {
+    // Reference: the circular curve on the ballasted track, run from its steady curving state
+    // (no transition), averaged over the same 8 … 10 s. Tolerance 1 % of every wheel load and
+    // wheelset offset (measured: 3.7e-4 and 1.9e-4). Beside it, both runs keep their wheel loads
+    // within 1 % of the static steady state (measured 1.0e-3 and 1.4e-3); their offsets sit
+    // 1.4 % (≈ 0.1 mm) from it, the ring's dynamic mean against its static solution, the same
+    // for both runs.
+    let on = |a: Alignment| {
+        let mut m = model(a);
+        m.track.kind = TrackKind::Ballasted;
+        m.validate().unwrap();
+        m
+    };
+    let circ = on(alignment(CurveDirection::Right, None, None));
+    let mut sys = build_system(&circ, &scenario()).unwrap();
+    let eq = static_equilibrium(&mut sys, 0.0).expect("steady curving state");
+    let y_ref: [f64; 4] = std::array::from_fn(|w| eq.q[ix(wheelset_body(w), dof::Y)]);
+    let m = on(alignment(CurveDirection::Right, Some(40.0), Some(2.0)));
+    let (mut sys, zhai, mut st) = start(&m);
+    let (p, y) = mean_state(&mut sys, &zhai, &mut st, 8.0, 10.0);
+    let ep = (0..8)
+        .map(|i| (p[i] / eq.wheel_loads[i] - 1.0).abs())
+        .fold(0.0, f64::max);
+    let ey = (0..4)
+        .map(|w| (y[w] / y_ref[w] - 1.0).abs())
+        .fold(0.0, f64::max);
+    println!("transition run against the static state: wheel load {ep:.2e}, offset {ey:.2e}");
+    assert!(st.q.iter().all(|x| x.is_finite()));
+    assert!(ep < 0.01, "{ep}");
+    // The circular curve's own run from its steady state, same window.
+    let mut sys = build_system(&circ, &scenario()).unwrap();
+    let eq2 = static_equilibrium(&mut sys, 0.0).unwrap();
+    let mut v0 = vec![0.0; eq2.q.len()];
+    for (w, s) in eq2.spin_rates.unwrap().iter().enumerate() {
+        v0[ix(wheelset_body(w), dof::PITCH)] = *s;
+    }
+    let zhai = Zhai::new(1e-4);
+    let mut st = zhai.start(&mut sys, 0.0, eq2.q.clone(), v0, eq2.y.clone());
+    let (pc, yc) = mean_state(&mut sys, &zhai, &mut st, 8.0, 10.0);
+    println!(
+        "circular run, 8-10 s: wheel load {:.2e}, offset {:.2e}; transition vs circular run: \
+         wheel load {:.2e}, offset {:.2e}",
+        (0..8)
+            .map(|i| (pc[i] / eq.wheel_loads[i] - 1.0).abs())
+            .fold(0.0, f64::max),
+        (0..4)
+            .map(|w| (yc[w] / y_ref[w] - 1.0).abs())
+            .fold(0.0, f64::max),
+        (0..8)
+            .map(|i| (p[i] / pc[i] - 1.0).abs())
+            .fold(0.0, f64::max),
+        (0..4)
+            .map(|w| (y[w] / yc[w] - 1.0).abs())
+            .fold(0.0, f64::max),
+    );
+    for i in 0..8 {
+        assert!(
+            (p[i] / pc[i] - 1.0).abs() < 0.01,
+            "wheel {i}: {} vs {}",
+            p[i],
+            pc[i]
+        );
+        assert!(
+            (pc[i] / eq.wheel_loads[i] - 1.0).abs() < 0.01,
+            "circular wheel {i}"
+        );
+    }
+    for w in 0..4 {
+        assert!(
+            (y[w] / yc[w] - 1.0).abs() < 0.01,
+            "wheelset {w}: {} vs {}",
+            y[w],
+            yc[w]
+        );
+    }
+}
