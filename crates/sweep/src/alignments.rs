@@ -36,7 +36,13 @@ pub fn alignment_label(a: &Alignment) -> String {
                 CurveDirection::Left => "left",
                 CurveDirection::Right => "right",
             });
-            let parts = [("R", c.radius_m), ("h", c.cant_mm), ("aq", c.a_q_ms2)];
+            let parts = [
+                ("R", c.radius_m),
+                ("h", c.cant_mm),
+                ("aq", c.a_q_ms2),
+                ("T", c.transition_m),
+                ("S", c.start_before_transition_m),
+            ];
             for (tag, v) in parts {
                 if let Some(v) = v {
                     s.push_str(&format!("-{tag}{v}"));
@@ -163,5 +169,32 @@ impl AlignmentIndex {
         let mut s = serde_json::to_string_pretty(self).expect("alignment index serialises");
         s.push('\n');
         s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_transition_names_its_length_and_start_in_the_label() {
+        // Two alignments that differ only in their transition get different folders; without
+        // one, the label is that of before transitions existed.
+        let a = |t: Option<f64>, s: Option<f64>| {
+            Alignment::Curve(xwind_solver::model::CurveSpec {
+                direction: CurveDirection::Left,
+                radius_m: None,
+                cant_mm: Some(110.0),
+                a_q_ms2: Some(1.0),
+                transition_m: t,
+                start_before_transition_m: s,
+            })
+        };
+        assert_eq!(alignment_label(&a(None, None)), "left-h110-aq1");
+        assert_eq!(alignment_label(&a(Some(200.0), None)), "left-h110-aq1-T200");
+        assert_eq!(
+            alignment_label(&a(Some(200.0), Some(20.0))),
+            "left-h110-aq1-T200-S20"
+        );
     }
 }
