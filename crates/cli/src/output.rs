@@ -59,6 +59,13 @@ pub fn print_summary(s: &Summary) {
                 None => "",
             }
         );
+        if let Some(a) = c.steady_limit_cycle_m {
+            outln!(
+                "  NOTE: the steady curving state is a limit cycle (wheelsets oscillating by \
+                 ±{:.3} mm in the conformal throat); the run starts from its mean",
+                a * 1e3
+            );
+        }
     }
     let outcome = match &s.outcome {
         RunStatus::Completed => "completed, no derailment".to_string(),

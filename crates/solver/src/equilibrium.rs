@@ -29,6 +29,10 @@ pub struct Equilibrium {
     /// On a curve, the wheelsets' spin-rate perturbations of the steady curving state (velocity
     /// coordinate β̇ of each wheelset), rad/s; `None` on tangent track (free rolling at rest).
     pub spin_rates: Option<[f64; 4]>,
+    /// On a curve where the steady curving state is a small limit cycle (the outer wheels in the
+    /// conformal throat, [`crate::curve::relax`]): the largest lateral excursion of a wheelset
+    /// from the mean state the run starts from, m; `residual` is then the time-mean force.
+    pub limit_cycle_m: Option<f64>,
 }
 
 /// Vehicle coordinates solved for (wheelset spin excluded).
@@ -185,7 +189,7 @@ fn solve_curving(
     sys: &mut CoupledSystem,
     q: &mut [f64; N_DOF],
     spin: &mut [f64; 4],
-) -> Result<f64, String> {
+) -> Result<Solved, String> {
     let full = sys.curve.ok_or("no curve")?;
     let stage = |sys: &mut CoupledSystem, s: f64| {
         let c = full.scaled(s);
@@ -206,37 +210,82 @@ fn solve_curving(
     stage(sys, 1.0);
     sys.curve = Some(full);
     match result {
-        Ok(r) => Ok(r),
+        Ok(r) => Ok(Solved::at_rest(r)),
         Err(_) => solve_or_relax(sys, q, spin),
     }
 }
 
 /// On a curve: Newton from `q`; where it stalls, dynamic relaxation ([`relax`]) and Newton again;
 /// where that stalls too (a contact point jumping between two minima), the relaxed state with its
-/// residual, if below [`RELAXED_RESIDUAL_N`].
+/// residual, if below [`RELAXED_RESIDUAL_N`]; where the relaxation settled into a small limit
+/// cycle instead of a rest state ([`crate::curve::relax`]), its mean state, if the time-mean
+/// generalized force balances within [`RELAXED_RESIDUAL_N`] and the cycle is smaller than
+/// [`LIMIT_CYCLE_MAX_M`].
 fn solve_or_relax(
     sys: &mut CoupledSystem,
     q: &mut [f64; N_DOF],
     spin: &mut [f64; 4],
-) -> Result<f64, String> {
+) -> Result<Solved, String> {
     let start = (*q, *spin);
     if let Ok(r) = solve_vehicle(sys, q, Some(spin)) {
-        return Ok(r);
+        return Ok(Solved::at_rest(r));
     }
     (*q, *spin) = start;
-    relax(sys, q, spin)?;
+    let cycle = relax(sys, q, spin)?;
     let relaxed = (*q, *spin);
     let idx = unknowns();
     let norm = curving_residual(sys, &q[..], spin, &idx).amax();
     match solve_vehicle(sys, q, Some(spin)) {
-        Ok(r) => Ok(r),
+        Ok(r) => Ok(Solved::at_rest(r)),
         Err(_) if norm < RELAXED_RESIDUAL_N => {
             (*q, *spin) = relaxed;
-            Ok(curving_residual(sys, &q[..], spin, &idx).amax())
+            Ok(Solved::at_rest(
+                curving_residual(sys, &q[..], spin, &idx).amax(),
+            ))
         }
-        Err(e) => Err(format!("{e}; relaxed to a residual of {norm:.3e}")),
+        Err(_)
+            if cycle.mean_residual < RELAXED_RESIDUAL_N
+                && cycle.amplitude_m < LIMIT_CYCLE_MAX_M =>
+        {
+            (*q, *spin) = (cycle.mean_q, cycle.mean_spin);
+            // Evaluate the contacts at the mean state (the caller reads the wheel loads there).
+            curving_residual(sys, &q[..], spin, &idx);
+            Ok(Solved {
+                residual: cycle.mean_residual,
+                limit_cycle_m: Some(cycle.amplitude_m),
+            })
+        }
+        Err(e) => Err(format!(
+            "{e}; relaxed to a residual of {norm:.3e} (time-mean {:.3e} over its last {} s, \
+             wheelsets oscillating by {:.3} mm)",
+            cycle.mean_residual,
+            crate::curve::relax::AVERAGE_S,
+            cycle.amplitude_m * 1e3
+        )),
     }
 }
+
+/// A solved balance: its residual and, where the steady curving state is a small limit cycle
+/// rather than a rest state, the cycle's amplitude.
+#[derive(Debug, Clone, Copy)]
+struct Solved {
+    residual: f64,
+    limit_cycle_m: Option<f64>,
+}
+
+impl Solved {
+    fn at_rest(residual: f64) -> Solved {
+        Solved {
+            residual,
+            limit_cycle_m: None,
+        }
+    }
+}
+
+/// Largest lateral excursion of a wheelset in a limit cycle accepted as the steady curving state
+/// (its mean), m: 0.1 mm, well below the flange clearance and the 1 mm of the wheel-profile
+/// features the contact resolves.
+const LIMIT_CYCLE_MAX_M: f64 = 0.1e-3;
 
 /// Largest residual generalized force accepted for a relaxed curving state, N or N·m (0.15 % of
 /// a wheel load).
@@ -248,11 +297,11 @@ fn solve_at(
     q: &mut [f64; N_DOF],
     curving: bool,
     spin: &mut [f64; 4],
-) -> Result<f64, String> {
+) -> Result<Solved, String> {
     if curving {
         solve_or_relax(sys, q, spin)
     } else {
-        solve_vehicle(sys, q, None)
+        solve_vehicle(sys, q, None).map(Solved::at_rest)
     }
 }
 
@@ -271,13 +320,13 @@ pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibriu
     let n_track = sys.track.n_dof();
     let mut q = [0.0; N_DOF];
     let mut q_track = vec![0.0; n_track];
-    let mut residual_norm = f64::INFINITY;
+    let mut solved = Solved::at_rest(f64::INFINITY);
     for outer in 0..20 {
         let full: Vec<f64> = q.iter().copied().chain(q_track.iter().copied()).collect();
         let zeros = vec![0.0; full.len()];
         sys.update_rail_motion(t0, &full, &zeros);
         let before = sys.rail_motion;
-        residual_norm = if curving && outer == 0 {
+        solved = if curving && outer == 0 {
             solve_curving(sys, &mut q, &mut spin)?
         } else {
             solve_at(sys, &mut q, curving, &mut spin)?
@@ -319,8 +368,14 @@ pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibriu
                 q[ix(1, dof::Z)] += 0.5 * (dz[0] + dz[1]);
                 q[ix(2, dof::Z)] += 0.5 * (dz[2] + dz[3]);
                 q[ix(0, dof::Z)] += 0.25 * dz.iter().sum::<f64>();
-                if change < 1e-10 {
-                    residual_norm = solve_at(sys, &mut q, curving, &mut spin)?;
+                // NOTE: a limit-cycle state is a time mean, which moves by ~0.1 µm from one
+                // relaxation to the next: there the rails count as settled when they move by
+                // less than 1 % of the cycle's amplitude.
+                let tolerance = solved
+                    .limit_cycle_m
+                    .map_or(1e-10, |a| (0.01 * a).max(1e-10));
+                if change < tolerance {
+                    solved = solve_at(sys, &mut q, curving, &mut spin)?;
                     break;
                 }
             }
@@ -339,7 +394,8 @@ pub fn static_equilibrium(sys: &mut CoupledSystem, t0: f64) -> Result<Equilibriu
         q: q.iter().copied().chain(q_track).collect(),
         y,
         wheel_loads,
-        residual: residual_norm,
+        residual: solved.residual,
         spin_rates: curving.then_some(spin),
+        limit_cycle_m: solved.limit_cycle_m,
     })
 }

@@ -326,6 +326,11 @@ pub struct CurveNote {
     pub steady_carbody_y_m: f64,
     /// Whether a wheel's flange carries load in the steady state (names of the wheels, e.g. `w1L`).
     pub steady_flange_contact: Vec<String>,
+    /// Where the steady curving state is a small limit cycle rather than a rest state (outer
+    /// wheels in the conformal throat of the profile pair): the largest lateral excursion of a
+    /// wheelset from the mean state the run starts from, m. Absent: a rest state.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub steady_limit_cycle_m: Option<f64>,
 }
 
 /// The wind scenario of a run other than `steady`: its kind, the mean ū and peak û of the

@@ -112,7 +112,7 @@ fn balanced_curve_wheel_loads_equal_tangent_loads() {
 
 #[test]
 fn load_transfer_at_a_q_1_is_the_moment_balance() {
-    load_transfer_is_the_moment_balance(300.0);
+    load_transfer_is_the_moment_balance(TrackKind::Rigid, 300.0);
 }
 
 #[test]
@@ -120,10 +120,23 @@ fn load_transfer_on_a_tight_curve_is_the_moment_balance() {
     // 200 km/h, a_q = 1 m/s², R = 1795 m: the wheelsets run far out (pure rolling alone needs
     // r0·b/(λ_e·R) ≈ 7 mm), where Newton's method
     // stalls on the jumping contact point and the steady state comes from the relaxation.
-    load_transfer_is_the_moment_balance(200.0);
+    load_transfer_is_the_moment_balance(TrackKind::Rigid, 200.0);
 }
 
-fn load_transfer_is_the_moment_balance(speed_kmh: f64) {
+#[test]
+fn load_transfer_on_a_tight_curve_on_the_ballasted_track_is_the_moment_balance() {
+    // The same on the ballasted track: there the outer wheels run in the conformal throat and the
+    // relaxation settles into a small limit cycle instead of a rest state (curve::relax); the run
+    // starts from its mean, which must balance like a rest state and stay within its 0.1 mm.
+    let eq = load_transfer_is_the_moment_balance(TrackKind::Ballasted, 200.0);
+    if let Some(a) = eq.limit_cycle_m {
+        println!("limit cycle ±{:.2} µm", a * 1e6);
+        assert!(a < 0.1e-3, "limit cycle {a} m");
+    }
+    assert!(eq.residual < 100.0, "residual {} N", eq.residual);
+}
+
+fn load_transfer_is_the_moment_balance(track: TrackKind, speed_kmh: f64) -> Equilibrium {
     // Right curve, h = 110 mm, a_q = 1 m/s² (R = 4039 m at 300 km/h), rigid track. Reference:
     // the roll moment balance of the whole vehicle about the track centre line at rail level,
     //   Σ P·y_c = Σ_i m_i·(g·Y_i − h_i·a_q) − 4·I_wy·V²/(r0·R) (the wheelsets' gyroscopic moment),
@@ -133,7 +146,7 @@ fn load_transfer_is_the_moment_balance(speed_kmh: f64) {
     // positions on the same tangent. The load transfer ΔP = Σ(P_inner − P_outer) follows by
     // dividing by the mean half distance of the contact points.
     let m = model(
-        TrackKind::Rigid,
+        track,
         curve(CurveDirection::Right, None, Some(110.0), Some(1.0)),
     );
     let speed = speed_kmh / 3.6;
@@ -173,6 +186,7 @@ fn load_transfer_is_the_moment_balance(speed_kmh: f64) {
         (transfer / reference - 1.0).abs() < 0.03,
         "{transfer} vs {reference}"
     );
+    eq
 }
 
 #[test]

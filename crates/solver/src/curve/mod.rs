@@ -249,5 +249,6 @@ pub fn note(
         steady_wheelset_yaw_rad: std::array::from_fn(|w| eq.q[ix(wheelset_body(w), dof::YAW)]),
         steady_carbody_y_m: eq.q[ix(0, dof::Y)],
         steady_flange_contact: flange,
+        steady_limit_cycle_m: eq.limit_cycle_m,
     }
 }
