@@ -29,6 +29,10 @@ pub(super) struct Sample {
     pub(super) assumed: bool,
     /// From a run stopped early: its margin is the largest up to the stop, a lower bound.
     pub(super) cut: bool,
+    /// From a run in which the vehicle derailed before the criterion was exceeded, in a search
+    /// without `derailment`: [`Class::Unknown`] (the run ended at derailment, so the criterion was
+    /// not watched to the end), and the gap below it closes as "above derailment".
+    pub(super) derailed: bool,
 }
 
 #[derive(Debug, Clone, Copy)]
@@ -78,15 +82,22 @@ impl PointSearch {
     /// U_min = 0 and no run was made there).
     pub(super) fn samples(&self, i: usize) -> Vec<Sample> {
         let key = &self.states[i].key;
+        // NOTE: without `derailment` among the searched criteria, a derailed run whose criterion
+        // was not exceeded says only that the vehicle derailed first: taken as not exceeded, it
+        // would report "not reached below U_max" for a vehicle that derails below U_max. With
+        // `derailment` searched, `plan_from` handles such runs (above derailment).
+        let derailment_searched = self.derailment_index().is_some();
         // A run stopped early says nothing of the criteria it left out (not exceeded by the stop).
         let mut v: Vec<Sample> = self
             .observations
             .iter()
             .filter(|o| !o.record.is_stopped() || o.record.criterion(key).is_some())
             .map(|o| {
+                let derailed_first = !derailment_searched && o.record.is_derailed();
                 let (class, margin) = match o.record.criterion(key) {
                     None => (Class::Unknown, None),
                     Some(c) if c.exceeded => (Class::Exceeded, c.margin),
+                    Some(_) if derailed_first => (Class::Unknown, None),
                     Some(c) => (Class::NotExceeded, c.margin),
                 };
                 Sample {
@@ -95,6 +106,7 @@ impl PointSearch {
                     margin,
                     assumed: false,
                     cut: o.record.is_stopped(),
+                    derailed: derailed_first && class == Class::Unknown,
                 }
             })
             .collect();
@@ -105,6 +117,7 @@ impl PointSearch {
                 margin: Some(ZERO_WIND_MARGIN),
                 assumed: true,
                 cut: false,
+                derailed: false,
             });
         }
         v.sort_by(|a, b| a.wind.total_cmp(&b.wind));
@@ -206,10 +219,10 @@ impl PointSearch {
             },
         };
         let ceiling = hi.map_or(f64::INFINITY, |h| h.wind);
-        let barrier = samples
+        let barrier_sample = samples
             .iter()
-            .find(|s| s.class == Class::Unknown && s.wind > anchor && s.wind < ceiling)
-            .map(|s| s.wind);
+            .find(|s| s.class == Class::Unknown && s.wind > anchor && s.wind < ceiling);
+        let barrier = barrier_sample.map(|s| s.wind);
 
         match (lo, hi, barrier) {
             (Some(l), Some(h), None) => {
@@ -249,10 +262,14 @@ impl PointSearch {
                 }
             }
             _ => {
-                // A gap bounded by an unknown (diverged) wind: bisect it from below.
+                // A gap bounded by an unknown (diverged, or derailed first) wind: bisect it from
+                // below.
                 let top = barrier.unwrap_or(ceiling);
                 let width = top - anchor;
                 if width <= tol || !width.is_finite() {
+                    if barrier_sample.is_some_and(|s| s.derailed) {
+                        return resolved(SearchStatus::AboveDerailment, barrier);
+                    }
                     let unknown_at = barrier.or((lo.is_none()).then_some(anchor));
                     return resolved(SearchStatus::DivergedInBracket, unknown_at);
                 }

@@ -39,18 +39,33 @@ impl PointSearch {
                     )),
                 )
             }
-            SearchStatus::AboveDerailment => {
-                let d = self.derailment_index().map(|d| self.result_ends(d));
-                let at = d
-                    .and_then(|(_, h)| h)
-                    .map_or(String::from("?"), |h| h.to_string());
-                (
-                    None,
-                    Some(format!(
-                        "not reached before the vehicle derails (B_D = {at} m/s): the boundary lies in the derailment area"
-                    )),
-                )
-            }
+            SearchStatus::AboveDerailment => match self.derailment_index() {
+                Some(d) => {
+                    let at = self
+                        .result_ends(d)
+                        .1
+                        .map_or(String::from("?"), |h| h.to_string());
+                    (
+                        None,
+                        Some(format!(
+                            "not reached before the vehicle derails (B_D = {at} m/s): the boundary lies in the derailment area"
+                        )),
+                    )
+                }
+                // Without `derailment` searched: the lowest derailing wind found by the gap's
+                // bisection (within the tolerance).
+                None => {
+                    let at = unknown_at.map_or(String::from("?"), |u| u.to_string());
+                    let below =
+                        lo.map_or(String::new(), |l| format!("; not exceeded up to {l} m/s"));
+                    (
+                        None,
+                        Some(format!(
+                            "not reached before the vehicle derails (at U = {at} m/s; `derailment` not searched){below}"
+                        )),
+                    )
+                }
+            },
             SearchStatus::Open => (None, Some(String::from("search not finished"))),
         };
         CriticalSpeed {

@@ -126,6 +126,8 @@ pub enum SearchStatus {
     DivergedInBracket,
     /// Not exceeded up to the derailment boundary B_D: the vehicle derails first (runs stop at
     /// derailment), so the criterion's boundary lies in the derailment area; U_cr is `null`.
+    /// Without `derailment` among the searched criteria: not exceeded below the lowest wind at
+    /// which a run derailed (`unknown_at_ms`, found to the tolerance).
     AboveDerailment,
 }
 
@@ -163,7 +165,9 @@ pub struct CriticalSpeed {
     pub margin_lo: Option<f64>,
     /// Margin observed at `hi`.
     pub margin_hi: Option<f64>,
-    /// The diverged (unknown) wind that bounds the search, for `diverged_in_bracket`, m/s.
+    /// The diverged (unknown) wind that bounds the search, for `diverged_in_bracket`; for
+    /// `above_derailment` in a search without `derailment`, the lowest wind at which the vehicle
+    /// derailed before the criterion was exceeded; m/s.
     pub unknown_at_ms: Option<f64>,
     /// Simulations at this grid point up to the one that resolved this criterion.
     pub runs: usize,
