@@ -3,7 +3,10 @@
 //! (R = 1795 m, h = 110 mm). Run with
 //! `cargo test --release -p xwind-solver --test curve_static -- --ignored --nocapture`.
 //!
-//! Measured (README, curve section):
+//! Measured on the branch `transition` at 096a00f, before main's limit-cycle start (d317dc0,
+//! which now accepts the relaxation's time mean there; `measure_curving_state_at_200_kmh_a_q_1`
+//! shows what the current solve finds). The contact-point jump is a property of the profiles
+//! and holds as measured (README, curve section):
 //! - the rigid track finds the state at a_q = 1 (wheelsets 7.37 … 7.66 mm outward), but not at
 //!   a_q = 0.8 (Newton 310 N, relaxed 649 N); the ballasted track finds neither (its first solve on
 //!   rails at rest is the rigid one; after the rails deflect, 0.35 … 0.55 mm outward and rolled
