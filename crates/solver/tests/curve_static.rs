@@ -6,7 +6,9 @@
 //! Measured on the branch `transition` at 096a00f, before main's limit-cycle start (d317dc0,
 //! which now accepts the relaxation's time mean there; `measure_curving_state_at_200_kmh_a_q_1`
 //! shows what the current solve finds). The contact-point jump is a property of the profiles
-//! and holds as measured (README, curve section):
+//! and holds as measured (README, curve section). After the merge of main the solve finds both
+//! ballasted states from the limit cycle's mean (a_q 0.8: 19 N in 9.7 s, wheelsets 7.46 … 7.61 mm;
+//! a_q 1: 8 N in 10.3 s, 7.55 … 8.05 mm): on the jump, as below.
 //! - the rigid track finds the state at a_q = 1 (wheelsets 7.37 … 7.66 mm outward), but not at
 //!   a_q = 0.8 (Newton 310 N, relaxed 649 N); the ballasted track finds neither (its first solve on
 //!   rails at rest is the rigid one; after the rails deflect, 0.35 … 0.55 mm outward and rolled
