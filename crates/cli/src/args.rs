@@ -373,6 +373,26 @@ impl From<CriteriaFilterArg> for xwind_solver::CriteriaFilterKind {
     }
 }
 
+/// Time integration on the command line (`simulation.integrator`; SPEC §3.5).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, ValueEnum)]
+pub enum IntegratorArg {
+    /// The paper's explicit two-step method for the whole system (Zhai; the reference, default).
+    #[default]
+    Zhai,
+    /// Vehicle on Zhai's method, track on Newmark's average acceleration method at physical
+    /// masses, contact explicit (issue 21 stage 1; not yet accepted as default).
+    NewmarkTrack,
+}
+
+impl From<IntegratorArg> for xwind_solver::Integrator {
+    fn from(i: IntegratorArg) -> Self {
+        match i {
+            IntegratorArg::Zhai => xwind_solver::Integrator::Zhai,
+            IntegratorArg::NewmarkTrack => xwind_solver::Integrator::NewmarkTrack,
+        }
+    }
+}
+
 /// Channel naming on the command line.
 #[derive(Debug, Clone, Copy, ValueEnum)]
 pub enum ChannelNamesArg {
@@ -439,6 +459,9 @@ pub struct SimulateArgs {
     /// beyond the limit is refused.
     #[arg(long, allow_hyphen_values = true)]
     pub dt_s: Option<f64>,
+    /// Time integration: the paper's explicit method (the reference) or the track implicit.
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Zhai)]
+    pub integrator: IntegratorArg,
     /// Write history.csv and summary.json into this directory.
     #[arg(long)]
     pub out: Option<PathBuf>,
@@ -492,4 +515,10 @@ pub struct BenchArgs {
     /// by other work on the machine), the median beside it (1 … 50).
     #[arg(long, allow_hyphen_values = true, default_value_t = 3)]
     pub repeat: u32,
+    /// Time integration of the runs.
+    #[arg(long, value_enum, default_value_t = IntegratorArg::Zhai)]
+    pub integrator: IntegratorArg,
+    /// Time step of the runs, s (default: 1e-4).
+    #[arg(long, allow_hyphen_values = true, default_value_t = Options::DEFAULT_DT_S)]
+    pub dt_s: f64,
 }

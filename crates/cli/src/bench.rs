@@ -29,6 +29,7 @@ fn one(
     wind_ms: f64,
     duration: f64,
     repeat: u32,
+    run: &Options,
 ) -> anyhow::Result<serde_json::Value> {
     let model = Model::default_model().with_track(kind);
     let scenario = Scenario {
@@ -40,14 +41,13 @@ fn one(
     let (mut steps, mut simulated) = (0, 0.0);
     let mut work = xwind_solver::outcome::Work::default();
     for _ in 0..repeat {
-        let out = simulate(&model, &scenario, &Options::default())
-            .map_err(|e| BadInput(e.to_string()))?;
+        let out = simulate(&model, &scenario, run).map_err(|e| BadInput(e.to_string()))?;
         let r = &out.summary.run;
         walls.push(r.wall_s);
         (steps, simulated) = (r.steps, r.simulated_s);
         work = out.work;
     }
-    let (instructions, note) = match count_instructions(kind, wind_ms, duration) {
+    let (instructions, note) = match count_instructions(kind, wind_ms, duration, run) {
         Ok(n) => (Some(n), None),
         Err(why) => (None, Some(why)),
     };
@@ -74,7 +74,12 @@ fn one(
 
 /// Instructions (user space) of one run of the case, counted by `perf stat` on this program's
 /// `simulate`; Err: why they could not be counted.
-fn count_instructions(kind: TrackKind, wind_ms: f64, duration: f64) -> Result<u64, String> {
+fn count_instructions(
+    kind: TrackKind,
+    wind_ms: f64,
+    duration: f64,
+    run: &Options,
+) -> Result<u64, String> {
     let exe = std::env::current_exe().map_err(|e| format!("own executable: {e}"))?;
     let track = kind.to_string();
     let out = std::process::Command::new("perf")
@@ -83,6 +88,8 @@ fn count_instructions(kind: TrackKind, wind_ms: f64, duration: f64) -> Result<u6
         .args(["simulate", "--json", "--track", &track])
         .args(["--wind-ms", &wind_ms.to_string()])
         .args(["--duration-s", &duration.to_string()])
+        .args(["--dt-s", &run.dt_s.to_string()])
+        .args(["--integrator", run.integrator.name()])
         .stdout(std::process::Stdio::null())
         .output()
         .map_err(|e| format!("perf not available ({e})"))?;
@@ -140,13 +147,19 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         return Err(BadInput(format!("--repeat: must be in 1 … 50, got {}", a.repeat)).into());
     }
     let wind = Scenario::default().wind_speed_ms;
-    let ballasted = one(TrackKind::Ballasted, wind, a.duration_s, a.repeat)?;
-    let rigid = one(TrackKind::Rigid, wind, a.duration_s, a.repeat)?;
+    let run = Options {
+        dt_s: a.dt_s,
+        integrator: a.integrator.into(),
+        ..Options::default()
+    };
+    let ballasted = one(TrackKind::Ballasted, wind, a.duration_s, a.repeat, &run)?;
+    let rigid = one(TrackKind::Rigid, wind, a.duration_s, a.repeat, &run)?;
     let near = one(
         TrackKind::Ballasted,
         NEAR_B_D_WIND_MS,
         a.duration_s,
         a.repeat,
+        &run,
     )?;
     let sweep = if a.no_sweep {
         serde_json::Value::Null
@@ -154,7 +167,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         sweep()?
     };
     let v = json!({
-        "scenario": { "vehicle_speed_kmh": Scenario::DEFAULT_VEHICLE_SPEED_KMH, "wind_speed_ms": wind, "attack_angle_deg": Scenario::DEFAULT_ATTACK_ANGLE_DEG, "duration_s": a.duration_s, "dt_s": Options::DEFAULT_DT_S },
+        "scenario": { "vehicle_speed_kmh": Scenario::DEFAULT_VEHICLE_SPEED_KMH, "wind_speed_ms": wind, "attack_angle_deg": Scenario::DEFAULT_ATTACK_ANGLE_DEG, "duration_s": a.duration_s, "dt_s": a.dt_s, "integrator": run.integrator.name() },
         "ballasted": ballasted,
         "rigid": rigid,
         "ballasted_near_b_d": near,

@@ -1,7 +1,7 @@
 //! `xwind simulate`.
 
 use anyhow::Context;
-use xwind_solver::{default_time_step, simulate, Options, Scenario};
+use xwind_solver::{default_time_step_for, simulate, Options, Scenario};
 
 use crate::args::SimulateArgs;
 use crate::error::BadInput;
@@ -50,7 +50,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
     let dt_s = match a.dt_s {
         Some(dt) => dt,
         None => {
-            let dt = default_time_step(&model, &scenario)
+            let dt = default_time_step_for(&model, &scenario, a.integrator.into())
                 .map_err(|e| BadInput(in_model_file(&e, a.model.as_deref())))?;
             if dt != Options::DEFAULT_DT_S {
                 eprintln!(
@@ -70,6 +70,7 @@ pub fn run(a: SimulateArgs) -> anyhow::Result<()> {
         stop_at_derailment: !a.keep_running,
         steady_window_s: a.steady_window_s,
         steady_tolerance: a.steady_tolerance,
+        integrator: a.integrator.into(),
         ..Options::default()
     };
     // The steady block's flags are named as flags; the other options' errors come from the run.

@@ -41,6 +41,7 @@ fn preflight(spec: &SweepSpec, path: &Path) -> anyhow::Result<()> {
         dt_s: spec.simulation.dt_s,
         history_interval_s: None,
         stop_at_derailment: true,
+        integrator: spec.simulation.integrator,
         ..Options::default()
     };
     for &v in &spec.grid.vehicle_speed_kmh {

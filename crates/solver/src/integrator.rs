@@ -143,7 +143,7 @@ impl Zhai {
 /// NOTE (CPU dispatch): compiled for the x86-64 baseline and for AVX2, chosen at run time (no FMA,
 /// no reassociation: the same bits on every CPU; see `track/ballasted/forces.rs`).
 #[multiversion::multiversion(targets("x86_64+avx+avx2"))]
-fn update(q: &mut [f64], v: &mut [f64], a: &[f64], a_prev: &[f64], c: [f64; 5]) {
+pub(crate) fn update(q: &mut [f64], v: &mut [f64], a: &[f64], a_prev: &[f64], c: [f64; 5]) {
     let [h, cq0, cq1, cv0, cv1] = c;
     for (((qi, vi), &ai), &api) in q.iter_mut().zip(v.iter_mut()).zip(a).zip(a_prev) {
         *qi += *vi * h + cq0 * ai - cq1 * api;

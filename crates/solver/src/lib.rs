@@ -36,7 +36,7 @@ pub mod criteria;
 pub mod curve;
 #[doc(hidden)]
 pub mod equilibrium;
-#[doc(hidden)]
+pub mod implicit;
 pub mod integrator;
 #[doc(hidden)]
 pub mod profiles;
@@ -64,6 +64,7 @@ pub use criteria::{
     StopWhen, CRITERIA, LMA_CONTACT_BAND_M, LMA_WHEEL_RISE_M,
 };
 pub use error::InputError;
+pub use implicit::{default_time_step_for, stability_limit_for, Integrator};
 pub use model::{Model, ModelFile, OverturningRule, TrackKind};
 pub use outcome::{CriterionResult, DerailmentMode, History, Limit, Outcome, RunStatus, Summary};
 pub use quasi_static::{

@@ -2,6 +2,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::implicit::Integrator;
+
 use crate::error::{Checker, InputError};
 use crate::settle::SettleRule;
 
@@ -126,6 +128,10 @@ pub struct Options {
     /// time). Sweeps set [`SettleRule::SWEEP`]; only steady winds settle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<SettleRule>,
+    /// Time integration ([`crate::implicit`]): `zhai` (the paper's explicit method, default) or
+    /// `newmark-track` (the track implicit, issue 21 stage 1).
+    #[serde(default, skip_serializing_if = "Integrator::is_default")]
+    pub integrator: Integrator,
 }
 
 fn default_steady_window() -> f64 {
@@ -150,6 +156,7 @@ impl Default for Options {
             steady_window_s: Options::DEFAULT_STEADY_WINDOW_S,
             steady_tolerance: Options::DEFAULT_STEADY_TOLERANCE,
             settle: None,
+            integrator: Integrator::Zhai,
         }
     }
 }

@@ -7,6 +7,7 @@ use crate::channels;
 use crate::criteria::{Judge, JudgeSetup, StopWhen};
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
+use crate::implicit::{Integrator, StaggeredNewmark};
 use crate::integrator::{Dynamics, Zhai, ZhaiState};
 use crate::model::Model;
 use crate::outcome::{
@@ -14,7 +15,7 @@ use crate::outcome::{
 };
 use crate::scenario::{Options, Scenario};
 use crate::settle::SettleWatch;
-use crate::system::{build_system, stability_limit, CoupledSystem, StabilityLimit};
+use crate::system::{build_system_for, stability_limit, CoupledSystem, StabilityLimit};
 use crate::vehicle::{dof, ix, wheelset_body, N_BODIES, N_DOF};
 
 /// Windward side for the wind direction: 0 left for α in (0°, 180°), 1 right for (180°, 360°).
@@ -39,19 +40,19 @@ fn prepare(
     scenario.validate()?;
     options.validate()?;
     model.criteria.filter.check_step(options.dt_s)?;
-    let (sys, limit) = build_checked(model, scenario)?;
+    let (sys, limit) = build_checked(model, scenario, options.integrator)?;
     let dt_max = limit.dt_s();
     if options.dt_s > dt_max {
         return Err(InputError::new(
             "dt_s",
             format!(
                 "{} s is beyond the explicit stability limit of this model at {} km/h ({dt_max:.3e} s, \
-                 {}; Zhai's method needs (ωΔt)²/4 + λΔt < 1 for every mode, kept with a 20 % \
-                 margin); allowed {:.0e} … {dt_max:.3e} s: use a time step ≤ {dt_max:.2e} s, \
+                 {}; {}, kept with a 20 % margin); allowed {:.0e} … {dt_max:.3e} s: use a time step ≤ {dt_max:.2e} s, \
                  e.g. {:.4e} s",
                 options.dt_s,
                 scenario.vehicle_speed_kmh,
                 limit.binding(),
+                limit.rule(),
                 Options::DT_RANGE_S.0,
                 default_step_below(dt_max),
             ),
@@ -62,13 +63,17 @@ fn prepare(
 
 /// Validate the scenario, build the system and compute its explicit stability limit; a model
 /// that no time step can integrate is refused.
-fn build_checked(
+pub(crate) fn build_checked(
     model: &Model,
     scenario: &Scenario,
+    integrator: Integrator,
 ) -> Result<(CoupledSystem, StabilityLimit), InputError> {
     scenario.validate()?;
-    let sys = build_system(model, scenario)?;
+    let mut sys = build_system_for(model, scenario, integrator)?;
+    // The implicit track has no explicit limit of its own (the run sets up its step).
+    sys.track_implicit = integrator.implicit_track();
     let limit = stability_limit(&sys, model);
+    sys.track_implicit = false;
     let dt = limit.dt_s();
     // NOTE: no time step can integrate a model whose stiffest mode is this fast: some mass,
     // inertia or stiffness is far outside its physical range (a typing slip of many decades).
@@ -88,7 +93,7 @@ fn build_checked(
 /// The default time step for a stability limit `dt_max`: [`Options::DEFAULT_DT_S`] where it is
 /// stable, else the largest DEFAULT_DT_S/n (n = 2, 3, …) within the limit, so that every output
 /// time of the default grid stays a time of the finer one.
-fn default_step_below(dt_max: f64) -> f64 {
+pub(crate) fn default_step_below(dt_max: f64) -> f64 {
     let d = Options::DEFAULT_DT_S;
     if d <= dt_max {
         d
@@ -101,7 +106,7 @@ fn default_step_below(dt_max: f64) -> f64 {
 /// (SPEC §3.5, §10): a time step beyond it is refused. It falls at low speeds, where the creep
 /// damping f22/V of the wheels on the light rail grows (see `system::stability_limit`).
 pub fn stability_limit_s(model: &Model, scenario: &Scenario) -> Result<f64, InputError> {
-    build_checked(model, scenario).map(|(_, l)| l.dt_s())
+    crate::implicit::stability_limit_for(model, scenario, Integrator::Zhai)
 }
 
 /// The time step to use when none is given, s: [`Options::DEFAULT_DT_S`] (1e-4 s) wherever the
@@ -224,6 +229,8 @@ struct Run {
     sys: CoupledSystem,
     zhai: Zhai,
     st: ZhaiState,
+    /// The staggered implicit-track step (`None`: Zhai's method for everything).
+    staggered: Option<StaggeredNewmark>,
     p0_flat: [f64; 8],
     p0: [[f64; 2]; 4],
     judge: Judge,
@@ -316,6 +323,7 @@ impl Run {
 
         let zhai = Zhai::new(options.dt_s);
         let st = zhai.start(&mut sys, 0.0, eq.q.clone(), v0, eq.y.clone());
+        let staggered = StaggeredNewmark::for_run(options.integrator, &zhai, &mut sys)?;
         let history = options.history_interval_s.map(|_| History {
             columns: channels::history_columns(),
             rows: Vec::new(),
@@ -328,6 +336,7 @@ impl Run {
             sys,
             zhai,
             st,
+            staggered,
             p0_flat,
             p0,
             judge,
@@ -395,7 +404,10 @@ impl Run {
             if self.step >= n_steps {
                 return;
             }
-            self.zhai.step(&mut self.sys, &mut self.st);
+            match self.staggered.as_mut() {
+                None => self.zhai.step(&mut self.sys, &mut self.st),
+                Some(nm) => nm.step(&self.zhai, &mut self.sys, &mut self.st),
+            }
             self.step += 1;
         }
     }

@@ -25,6 +25,9 @@ pub struct StabilityLimit {
     pub creep_lambda: f64,
     /// Shortest relaxation time of the vehicle's series dampers, s.
     pub damper_tau_s: f64,
+    /// The contact is explicit and staggered against an implicit track
+    /// ([`crate::implicit::staggered_limit`]: half Zhai's limit for the contact and creep terms).
+    pub staggered: bool,
 }
 
 impl StabilityLimit {
@@ -35,12 +38,21 @@ impl StabilityLimit {
 
     /// The limit of the Hertz contact spring, s.
     pub fn contact_s(&self) -> f64 {
-        STABILITY_MARGIN * zhai_limit(self.contact_omega, 0.0)
+        STABILITY_MARGIN * self.limit(self.contact_omega, 0.0)
+    }
+
+    /// The explicit limit of the scheme for (ω, λ), s.
+    fn limit(&self, omega: f64, lambda: f64) -> f64 {
+        if self.staggered {
+            crate::implicit::staggered_limit(omega, lambda)
+        } else {
+            zhai_limit(omega, lambda)
+        }
     }
 
     /// The limit of the creep damping on the rail, s.
     pub fn creep_s(&self) -> f64 {
-        STABILITY_MARGIN * zhai_limit(0.0, self.creep_lambda)
+        STABILITY_MARGIN * self.limit(0.0, self.creep_lambda)
     }
 
     /// The limit of the series dampers (first order, Δt < τ), s.
@@ -54,6 +66,16 @@ impl StabilityLimit {
             .min(self.contact_s())
             .min(self.creep_s())
             .min(self.dampers_s())
+    }
+
+    /// The stability rule of the scheme, in words, for error messages.
+    pub fn rule(&self) -> &'static str {
+        if self.staggered {
+            "the staggered contact of `newmark-track` needs (ωΔt)² + 2λΔt < 1 for the contact \
+             and creep terms"
+        } else {
+            "Zhai's method needs (ωΔt)²/4 + λΔt < 1 for every mode"
+        }
     }
 
     /// What sets [`Self::dt_s`], in words, for error messages.
@@ -121,9 +143,16 @@ pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> StabilityLimit {
             .lateral_point_modal_mass_kg()
             .map_or(0.0, |mr| 1.0 / mr);
     StabilityLimit {
-        track_omega: sys.track.max_angular_frequency(),
+        // NOTE: an implicitly integrated track (`crate::implicit`) has no explicit limit of its
+        // own; the contact and creep terms then see its physical point masses.
+        track_omega: if sys.track_implicit {
+            0.0
+        } else {
+            sys.track.max_angular_frequency()
+        },
         contact_omega: (k / m).sqrt(),
         creep_lambda: f22 / sys.speed.max(1e-3) * inv_lateral_mass,
         damper_tau_s: sys.vehicle.min_damper_time_constant(),
+        staggered: sys.track_implicit,
     }
 }

@@ -12,17 +12,28 @@ use crate::contact::geometry::ContactGeometry;
 use crate::contact::geometry::WheelsetPose;
 use crate::contact::wheel_rail::{WheelContact, WheelRail, WheelsetMotion};
 use crate::error::InputError;
+use crate::implicit::Integrator;
 use crate::integrator::Dynamics;
 use crate::model::{Model, TrackKind};
 use crate::profiles;
 use crate::scenario::Scenario;
-use crate::track::ballasted::BallastedTrack;
+use crate::track::ballasted::{BallastedTrack, Inertia};
 use crate::track::{PerWheel, RailLoad, RailMotion, RigidTrack, Track};
 use crate::vehicle::{dof, ix, wheelset_body, Vehicle, N_DOF};
 use crate::wind::{WindField, WindScenario};
 
-/// Build the coupled system for a model and scenario (no equilibrium yet).
+/// Build the coupled system for a model and scenario (no equilibrium yet), for Zhai's method.
 pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem, InputError> {
+    build_system_for(model, scenario, Integrator::Zhai)
+}
+
+/// [`build_system`] for an integrator: with an implicit track, the ballasted track is built at
+/// its physical masses ([`Inertia::Physical`]); the implicit step itself is set up by the run.
+pub fn build_system_for(
+    model: &Model,
+    scenario: &Scenario,
+    integrator: Integrator,
+) -> Result<CoupledSystem, InputError> {
     // NOTE: a library caller may set `model.wind` after validation; a bad scenario is an error
     // here, never a panic in the field's construction.
     let mut check = crate::error::Checker::new();
@@ -51,11 +62,16 @@ pub fn build_system(model: &Model, scenario: &Scenario) -> Result<CoupledSystem,
     let speed = scenario.speed_ms();
     let track: Box<dyn Track> = match t.kind {
         TrackKind::Rigid => Box::new(RigidTrack),
-        TrackKind::Ballasted => Box::new(BallastedTrack::new(
+        TrackKind::Ballasted => Box::new(BallastedTrack::with_inertia(
             t,
             rail_half,
             speed,
             vehicle.wheelset_x,
+            if integrator.implicit_track() {
+                Inertia::Physical
+            } else {
+                Inertia::Conditioned
+            },
         )?),
     };
     let aero = Aero::new(
@@ -183,6 +199,9 @@ pub struct CoupledSystem {
     pub creep_on: bool,
     /// Full contact scan every this many evaluations (tracked in between); 1 = always scan.
     pub contact_scan_interval: u64,
+    /// The track is integrated implicitly ([`crate::implicit`]): [`Dynamics::eval`] leaves the
+    /// track accelerations alone.
+    pub track_implicit: bool,
     /// Evaluations so far (for the scan interval).
     evals: u64,
     /// Work buffer: vehicle generalized forces.
@@ -276,6 +295,7 @@ impl CoupledSystem {
             curve: None,
             creep_on: true,
             contact_scan_interval: CONTACT_SCAN_INTERVAL,
+            track_implicit: false,
             evals: 0,
             force: [0.0; N_DOF],
             rail_motion: [[RailMotion::default(); 2]; 4],
@@ -440,6 +460,9 @@ impl Dynamics for CoupledSystem {
             a[i] = force[i] * self.vehicle.inv_mass[i];
         }
         self.force = force;
+        if self.track_implicit {
+            return;
+        }
         self.track.accelerations(
             t,
             &q[N_DOF..],

@@ -128,6 +128,7 @@ impl SolverSimulator {
             history_interval_s: None,
             stop_at_derailment: true,
             settle: simulation.settled_stop.then_some(SettleRule::SWEEP),
+            integrator: simulation.integrator,
             ..Options::default()
         };
         SolverSimulator {

@@ -73,6 +73,7 @@ fn sim() -> SolverSimulator {
         dt_s: 5e-5,
         wind_entry_s: 0.3,
         settled_stop: false,
+        integrator: xwind_solver::Integrator::Zhai,
     };
     SolverSimulator::new(Model::default_model(), section, stub)
 }
@@ -153,6 +154,7 @@ fn the_shared_prelude_gives_the_records_of_runs_from_scratch() {
         dt_s: 1e-4,
         wind_entry_s: 0.1,
         settled_stop: false,
+        integrator: xwind_solver::Integrator::Zhai,
     };
     let shared = SolverSimulator::solver(model.clone(), section.clone());
     let scratch = SolverSimulator::new(model, section, xwind_solver::simulate_until);

@@ -3,7 +3,7 @@
 //! the rails' motion under the wheels as output. The glue (`system.rs`) sees a track only through
 //! this trait.
 
-use super::ballasted::BallastedTrack;
+use super::ballasted::{BallastedTrack, NewmarkParams};
 use super::{PerWheel, RailLoad, RailMotion};
 
 /// A track under the vehicle.
@@ -46,6 +46,32 @@ pub trait Track: std::fmt::Debug + Send + Sync {
 
     /// A boxed copy (runs are cloned to share a prelude).
     fn clone_box(&self) -> Box<dyn Track>;
+
+    /// Set up the implicit (Newmark average acceleration) integration of the track with step
+    /// `dt_s` ([`crate::implicit`]); errors when the track has none or cannot be factorised.
+    fn set_implicit(&mut self, dt_s: f64) -> Result<(), String>;
+
+    /// One implicit step of the track to `t_next` under the loads `loads` (f_{n+1}): q, v and the
+    /// accelerations a at t_n in, at t_{n+1} out. Only after [`Self::set_implicit`].
+    fn implicit_step(
+        &mut self,
+        t_next: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        loads: &PerWheel<RailLoad>,
+    );
+
+    /// Correct the last [`Self::implicit_step`] (to `t_next`) for a change `dloads` of its loads
+    /// (the step is linear in them).
+    fn implicit_correct(
+        &mut self,
+        t_next: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        dloads: &PerWheel<RailLoad>,
+    );
 }
 
 impl Clone for Box<dyn Track> {
@@ -100,6 +126,30 @@ impl Track for RigidTrack {
     fn clone_box(&self) -> Box<dyn Track> {
         Box::new(*self)
     }
+
+    fn set_implicit(&mut self, _dt_s: f64) -> Result<(), String> {
+        Ok(())
+    }
+
+    fn implicit_step(
+        &mut self,
+        _t_next: f64,
+        _q: &mut [f64],
+        _v: &mut [f64],
+        _a: &mut [f64],
+        _loads: &PerWheel<RailLoad>,
+    ) {
+    }
+
+    fn implicit_correct(
+        &mut self,
+        _t_next: f64,
+        _q: &mut [f64],
+        _v: &mut [f64],
+        _a: &mut [f64],
+        _dloads: &PerWheel<RailLoad>,
+    ) {
+    }
 }
 
 impl Track for BallastedTrack {
@@ -144,5 +194,31 @@ impl Track for BallastedTrack {
 
     fn clone_box(&self) -> Box<dyn Track> {
         Box::new(self.clone())
+    }
+
+    fn set_implicit(&mut self, dt_s: f64) -> Result<(), String> {
+        self.set_newmark(dt_s, NewmarkParams::AVERAGE_ACCELERATION)
+    }
+
+    fn implicit_step(
+        &mut self,
+        t_next: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        loads: &PerWheel<RailLoad>,
+    ) {
+        self.newmark_step(t_next, q, v, a, loads);
+    }
+
+    fn implicit_correct(
+        &mut self,
+        t_next: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        dloads: &PerWheel<RailLoad>,
+    ) {
+        self.newmark_correct(t_next, q, v, a, dloads);
     }
 }

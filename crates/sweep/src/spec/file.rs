@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use xwind_solver::model::Alignment;
-use xwind_solver::{Options, Scenario, TrackKind, WindScenario};
+use xwind_solver::{Integrator, Options, Scenario, TrackKind, WindScenario};
 
 use super::CriteriaSelection;
 use crate::error::SpecError;
@@ -58,6 +58,11 @@ pub struct SimulationSection {
     /// its end time (and is part of the configuration hash).
     #[serde(default = "default_settled_stop", skip_serializing_if = "is_true")]
     pub settled_stop: bool,
+    /// Time integration (SPEC §3.5): `zhai` (the paper's explicit method, the reference and
+    /// default) or `newmark-track` (the track implicit at physical masses; issue 21 stage 1).
+    /// Skipped when default, so configuration hashes of existing sweeps do not change.
+    #[serde(default, skip_serializing_if = "Integrator::is_default")]
+    pub integrator: Integrator,
 }
 
 fn default_settled_stop() -> bool {
@@ -95,6 +100,7 @@ impl Default for SimulationSection {
             dt_s: default_dt(),
             wind_entry_s: default_entry(),
             settled_stop: default_settled_stop(),
+            integrator: Integrator::Zhai,
         }
     }
 }

@@ -170,7 +170,7 @@ impl BallastedTrack {
         let mut blocks = Vec::with_capacity(groups.len());
         for ((dofs, k), c) in groups.into_iter().zip(kmats).zip(cmats) {
             let (_, _, mut w_eff) = self.block_rates(&dofs, &k, &c);
-            if w_eff > cap {
+            if w_eff > cap && self.inertia == super::Inertia::Conditioned {
                 // NOTE: explicit-integration conditioning. The rail's polar inertia is small and the
                 // fastener damping acts on it through the foot (lever a) and the reaction points
                 // (±b); near the sleeper Nyquist wavelength the damping rate exceeds what Zhai's

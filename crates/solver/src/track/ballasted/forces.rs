@@ -265,7 +265,7 @@ fn internal_forces_body(tr: &mut BallastedTrack, qr: &[f64], vr: &[f64], f: &mut
 /// Dot product with four independent partial sums (vectorises; the order of summation is fixed,
 /// so results are deterministic).
 #[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
+pub(super) fn dot(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let mut acc = [0.0; 4];

@@ -89,6 +89,9 @@
 mod conditioning;
 mod forces;
 mod layout;
+mod newmark;
+#[cfg(test)]
+mod newmark_tests;
 #[cfg(test)]
 mod oracle;
 mod residual;
@@ -101,8 +104,21 @@ use super::timoshenko::{TimoshenkoSection, TorsionSection};
 use crate::error::InputError;
 use crate::model::track::TrackParams;
 use layout::ModeLayout;
+pub use newmark::NewmarkParams;
 use static_solve::Block;
 use supports::Supports;
+
+/// The rail inertia the track is built with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Inertia {
+    /// For Zhai's explicit method (the default): the quasi-static band's masses raised to cap
+    /// its frequency at ω_lim and the conditioning raise of the stiffest blocks (module docs).
+    #[default]
+    Conditioned,
+    /// Physical generalised masses of every harmonic (no mass scaling, no conditioning), for an
+    /// unconditionally stable implicit integrator of the track ([`BallastedTrack::set_newmark`]).
+    Physical,
+}
 
 /// Rail directions in each rail's coordinate block: vertical bending z, lateral bending y, torsion.
 const DIR_Z: usize = 0;
@@ -181,6 +197,10 @@ pub struct BallastedTrack {
     quasi_static: [usize; 3],
     /// Rail modes per direction whose mass was raised for the explicit integrator.
     conditioned: [usize; 3],
+    /// The inertia the track was built with.
+    inertia: Inertia,
+    /// The implicit (Newmark) integrator of the track, once set up.
+    newmark: Option<Box<newmark::Newmark>>,
     /// Rail sections (vertical and lateral bending, torsion), for [`Self::residual_compliance`].
     vertical: TimoshenkoSection,
     lateral: TimoshenkoSection,
@@ -204,6 +224,24 @@ impl BallastedTrack {
         rail_half_distance_m: f64,
         speed_ms: f64,
         wheelset_x_m: [f64; 4],
+    ) -> Result<Self, InputError> {
+        Self::with_inertia(
+            p,
+            rail_half_distance_m,
+            speed_ms,
+            wheelset_x_m,
+            Inertia::Conditioned,
+        )
+    }
+
+    /// [`Self::new`] with the chosen rail inertia: [`Inertia::Physical`] builds the track without
+    /// the mass raises of the explicit integrator (for [`Self::set_newmark`]).
+    pub fn with_inertia(
+        p: &TrackParams,
+        rail_half_distance_m: f64,
+        speed_ms: f64,
+        wheelset_x_m: [f64; 4],
+        inertia: Inertia,
     ) -> Result<Self, InputError> {
         let mut checker = crate::error::Checker::new();
         checker.scope("track", |c| p.check(c));
@@ -318,7 +356,7 @@ impl BallastedTrack {
                     }
                 };
                 let (stiff, mut mass) = (k_len * norm, m_len * norm);
-                if omega > omega_lim * (1.0 + 1e-12) {
+                if inertia == Inertia::Conditioned && omega > omega_lim * (1.0 + 1e-12) {
                     // NOTE: mass scaling of the quasi-static band: frequency capped at ω_lim,
                     // stiffness (static flexibility) exact.
                     mass = stiff / (omega_lim * omega_lim);
@@ -401,6 +439,8 @@ impl BallastedTrack {
             omega_lim,
             quasi_static,
             conditioned: [0; 3],
+            inertia,
+            newmark: None,
             vertical,
             lateral,
             torsion,

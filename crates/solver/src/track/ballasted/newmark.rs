@@ -1,0 +1,284 @@
+//! The track alone on Newmark's method (issue 21 part 2, stage 1): implicit, unconditionally
+//! stable for γ ≥ 1/2, β ≥ γ/2, over the existing block structure (one block per sleeper slot
+//! with the rail harmonics aliasing to it), at the physical masses of
+//! [`super::Inertia::Physical`].
+//!
+//! NOTE: the track is linear, M·a + C·v + K·q = f, with M diagonal and K, C block-diagonal
+//! (module docs of [`super`]). Newmark's step in its acceleration form, with h = Δt:
+//!   q* = q_n + h·v_n + (1/2 − β)·h²·a_n,   v* = v_n + (1 − γ)·h·a_n,
+//!   (M + γh·C + βh²·K)·a_{n+1} = f_{n+1} − C·v* − K·q*,
+//!   q_{n+1} = q* + βh²·a_{n+1},   v_{n+1} = v* + γh·a_{n+1}.
+//! The effective matrix S = M + γhC + βh²K is the same for every step and splits into the
+//! blocks: each block's S⁻¹ is computed once (Cholesky; S is symmetric positive definite) and a
+//! step costs one evaluation of the internal forces −K·q* − C·v* (the explicit method's kernel)
+//! plus one small dense matrix–vector product per block. With γ = 1/2, β = 1/4 (average
+//! acceleration, the default) the undamped track conserves its energy exactly (up to rounding)
+//! and the period error is (ωh)²/12 per radian.
+
+use nalgebra::DMatrix;
+
+use super::forces::dot;
+use super::BallastedTrack;
+use crate::track::{PerWheel, RailLoad};
+
+/// Newmark's parameters γ and β.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewmarkParams {
+    /// γ (1/2: no numerical damping).
+    pub gamma: f64,
+    /// β (1/4: average acceleration).
+    pub beta: f64,
+}
+
+impl NewmarkParams {
+    /// Average acceleration (trapezoidal rule): γ = 1/2, β = 1/4; unconditionally stable, second
+    /// order, no numerical damping.
+    pub const AVERAGE_ACCELERATION: NewmarkParams = NewmarkParams {
+        gamma: 0.5,
+        beta: 0.25,
+    };
+}
+
+/// The factorised step of one track (both rings share the blocks).
+#[derive(Debug, Clone)]
+pub(super) struct Newmark {
+    h: f64,
+    par: NewmarkParams,
+    /// The blocks' S⁻¹.
+    blocks: BlockInverses,
+    /// Work: predicted q*, v* and the right-hand side of one ring; block right-hand side.
+    qs: Vec<f64>,
+    vs: Vec<f64>,
+    rhs: Vec<f64>,
+    /// One block's gathered right-hand side.
+    x: Vec<f64>,
+    /// Generalised wheel loads of both rings.
+    pub(super) fext: Vec<f64>,
+}
+
+/// The inverse of a block-diagonal matrix, block by block.
+#[derive(Debug, Clone)]
+struct BlockInverses {
+    /// Coordinates (within a ring) of all blocks, concatenated.
+    dofs: Vec<usize>,
+    /// Start of each block in `dofs`; one more entry at the end.
+    starts: Vec<usize>,
+    /// Each block's inverse (row-major), concatenated.
+    inv: Vec<f64>,
+    /// Start of each block in `inv`.
+    inv_starts: Vec<usize>,
+}
+
+impl BlockInverses {
+    /// x = S⁻¹·rhs, handed out coordinate by coordinate as `out(i, x_i)`; `work` holds one
+    /// block's gathered right-hand side.
+    #[inline]
+    fn solve(&self, rhs: &[f64], work: &mut [f64], mut out: impl FnMut(usize, f64)) {
+        for blk in 0..self.starts.len() - 1 {
+            let d = &self.dofs[self.starts[blk]..self.starts[blk + 1]];
+            let m = &self.inv[self.inv_starts[blk]..self.inv_starts[blk + 1]];
+            let x = &mut work[..d.len()];
+            for (xk, &j) in x.iter_mut().zip(d) {
+                *xk = rhs[j];
+            }
+            for (row, &i) in m.chunks_exact(d.len()).zip(d) {
+                out(i, dot(row, x));
+            }
+        }
+    }
+}
+
+impl BallastedTrack {
+    /// Set up Newmark's method with step `h` (s): S = M + γh·C + βh²·K per block, inverted once.
+    /// Errors when the step or parameters are out of range or a block's S is not positive
+    /// definite. Meant for a track built with [`super::Inertia::Physical`] (with the conditioned
+    /// masses it integrates the conditioned model).
+    pub fn set_newmark(&mut self, h: f64, par: NewmarkParams) -> Result<(), String> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(format!("time step must be a finite number > 0, got {h}"));
+        }
+        if !(par.gamma >= 0.5 && par.beta >= 0.25 * (par.gamma + 0.5).powi(2) - 1e-15) {
+            return Err(format!(
+                "Newmark parameters γ = {}, β = {} are not unconditionally stable (need γ ≥ 1/2, \
+                 β ≥ (γ + 1/2)²/4)",
+                par.gamma, par.beta
+            ));
+        }
+        let groups: Vec<Vec<usize>> = self.blocks.iter().map(|b| b.dofs.clone()).collect();
+        let cmats = self.block_matrices(&groups, true);
+        let mut dofs = Vec::new();
+        let mut starts = vec![0];
+        let mut inv = Vec::new();
+        let mut inv_starts = vec![0];
+        for (b, c) in self.blocks.iter().zip(&cmats) {
+            let nd = b.dofs.len();
+            let s = DMatrix::from_fn(nd, nd, |r, cc| {
+                let m = if r == cc {
+                    1.0 / self.inv_mass[b.dofs[r]]
+                } else {
+                    0.0
+                };
+                m + par.gamma * h * c[(r, cc)] + par.beta * h * h * b.stiffness[(r, cc)]
+            });
+            let si = s
+                .cholesky()
+                .map(|ch| ch.inverse())
+                .filter(|m| m.iter().all(|x| x.is_finite()))
+                .ok_or_else(|| {
+                    String::from(
+                        "the track's Newmark matrix M + γhC + βh²K is not positive definite \
+                         (check the masses, stiffnesses and dampings under track)",
+                    )
+                })?;
+            dofs.extend_from_slice(&b.dofs);
+            starts.push(dofs.len());
+            for r in 0..nd {
+                for cc in 0..nd {
+                    inv.push(si[(r, cc)]);
+                }
+            }
+            inv_starts.push(inv.len());
+        }
+        let nd = self.ring_dof;
+        let width = starts.windows(2).map(|w| w[1] - w[0]).max().unwrap_or(0);
+        self.newmark = Some(Box::new(Newmark {
+            h,
+            par,
+            blocks: BlockInverses {
+                dofs,
+                starts,
+                inv,
+                inv_starts,
+            },
+            qs: vec![0.0; nd],
+            vs: vec![0.0; nd],
+            rhs: vec![0.0; nd],
+            x: vec![0.0; width],
+            fext: vec![0.0; 2 * nd],
+        }));
+        Ok(())
+    }
+
+    /// Whether [`Self::set_newmark`] has set up the implicit step.
+    pub fn has_newmark(&self) -> bool {
+        self.newmark.is_some()
+    }
+
+    /// One Newmark step of the track to time `t_next` under the wheel loads `loads` (taken as
+    /// f_{n+1}, at the wheel positions at `t_next`): (q, v, a) at t_n in, at t_{n+1} out. Does
+    /// nothing before [`Self::set_newmark`].
+    pub fn newmark_step(
+        &mut self,
+        t_next: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        loads: &PerWheel<RailLoad>,
+    ) {
+        let Some(mut nm) = self.newmark.take() else {
+            return;
+        };
+        self.load_vector(&mut nm, t_next, loads);
+        self.newmark_advance(&mut nm, q, v, a);
+        self.newmark = Some(nm);
+    }
+
+    /// Correct a [`Self::newmark_step`] to `t_next` for a change `dloads` of its loads: the step
+    /// is linear in f_{n+1}, so Δa = S⁻¹·Δf, Δq = βh²·Δa, Δv = γh·Δa (no internal forces to
+    /// evaluate). Does nothing before [`Self::set_newmark`].
+    pub fn newmark_correct(
+        &mut self,
+        t_next: f64,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+        dloads: &PerWheel<RailLoad>,
+    ) {
+        let Some(mut nm) = self.newmark.take() else {
+            return;
+        };
+        self.load_vector(&mut nm, t_next, dloads);
+        let nd = self.ring_dof;
+        let h = nm.h;
+        let (dq, dv) = (nm.par.beta * h * h, nm.par.gamma * h);
+        for ring in 0..2 {
+            let r = ring * nd..(ring + 1) * nd;
+            let (qr, vr, ar) = (&mut q[r.clone()], &mut v[r.clone()], &mut a[r.clone()]);
+            let Newmark {
+                fext, x, blocks, ..
+            } = &mut *nm;
+            blocks.solve(&fext[r], x, |i, s| {
+                ar[i] += s;
+                qr[i] += dq * s;
+                vr[i] += dv * s;
+            });
+        }
+        self.newmark = Some(nm);
+    }
+
+    /// The generalised forces of the wheel loads at the wheel positions at `t` into `nm.fext`.
+    fn load_vector(&mut self, nm: &mut Newmark, t: f64, loads: &PerWheel<RailLoad>) {
+        self.update_shapes(t);
+        let (nb, nd) = (self.nb, self.ring_dof);
+        nm.fext.fill(0.0);
+        for ws in 0..4 {
+            let sh = &self.shapes[ws * nb..(ws + 1) * nb];
+            let base = (ws / 2) * nd;
+            for side in 0..2 {
+                let l = loads[ws][side];
+                let o = base + side * 3 * nb;
+                let f = &mut nm.fext[o..o + 3 * nb];
+                for j in 0..nb {
+                    f[j] += l.fz * sh[j];
+                    f[nb + j] += l.fy * sh[j];
+                    f[2 * nb + j] += l.mx * sh[j];
+                }
+            }
+        }
+    }
+
+    /// The step of [`Self::newmark_step`] with the generalised forces already in `nm.fext`.
+    pub(super) fn newmark_advance(
+        &mut self,
+        nm: &mut Newmark,
+        q: &mut [f64],
+        v: &mut [f64],
+        a: &mut [f64],
+    ) {
+        let nd = self.ring_dof;
+        let h = nm.h;
+        let (g, b) = (nm.par.gamma, nm.par.beta);
+        let (cq, cv) = ((0.5 - b) * h * h, (1.0 - g) * h);
+        let (dq, dv) = (b * h * h, g * h);
+        for ring in 0..2 {
+            let r = ring * nd..(ring + 1) * nd;
+            let (qr, vr, ar) = (&mut q[r.clone()], &mut v[r.clone()], &mut a[r.clone()]);
+            for (((qs, vs), (&qi, &vi)), &ai) in nm
+                .qs
+                .iter_mut()
+                .zip(nm.vs.iter_mut())
+                .zip(qr.iter().zip(vr.iter()))
+                .zip(ar.iter())
+            {
+                *qs = qi + h * vi + cq * ai;
+                *vs = vi + cv * ai;
+            }
+            let Newmark { qs, vs, rhs, .. } = &mut *nm;
+            self.internal_forces(qs, vs, rhs);
+            for (x, f) in nm.rhs.iter_mut().zip(&nm.fext[r]) {
+                *x += f;
+            }
+            let Newmark { rhs, x, blocks, .. } = &mut *nm;
+            blocks.solve(rhs, x, |i, s| ar[i] = s);
+            for (((qi, vi), (&qs, &vs)), &ai) in qr
+                .iter_mut()
+                .zip(vr.iter_mut())
+                .zip(nm.qs.iter().zip(&nm.vs))
+                .zip(ar.iter())
+            {
+                *qi = qs + dq * ai;
+                *vi = vs + dv * ai;
+            }
+        }
+    }
+}
