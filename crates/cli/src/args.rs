@@ -382,6 +382,9 @@ pub enum IntegratorArg {
     /// Vehicle on Zhai's method, track on Newmark's average acceleration method at physical
     /// masses, contact explicit (issue 21 stage 1; not yet accepted as default).
     NewmarkTrack,
+    /// Zhai's method on the track at physical masses (the explicit reference of the
+    /// physical-mass model; needs a very small step).
+    ZhaiPhysical,
 }
 
 impl From<IntegratorArg> for xwind_solver::Integrator {
@@ -389,6 +392,7 @@ impl From<IntegratorArg> for xwind_solver::Integrator {
         match i {
             IntegratorArg::Zhai => xwind_solver::Integrator::Zhai,
             IntegratorArg::NewmarkTrack => xwind_solver::Integrator::NewmarkTrack,
+            IntegratorArg::ZhaiPhysical => xwind_solver::Integrator::ZhaiPhysical,
         }
     }
 }

@@ -52,19 +52,29 @@ pub enum Integrator {
     #[default]
     Zhai,
     /// The vehicle on Zhai's method, the track on Newmark's average acceleration method at
-    /// physical masses, the contact explicit and staggered (loads extrapolated to the new time).
+    /// physical masses, the contact explicit and staggered (trial loads extrapolated, corrected to
+    /// the contact at the trial state).
     NewmarkTrack,
+    /// Zhai's method for the whole system on the track at physical masses (no mass raise): the
+    /// explicit reference of the physical-mass model (its stability limit is set by the fastest
+    /// rail harmonic, far below 1e-4 s).
+    ZhaiPhysical,
 }
 
 impl Integrator {
     /// Every value, for messages.
-    pub const ALL: [Integrator; 2] = [Integrator::Zhai, Integrator::NewmarkTrack];
+    pub const ALL: [Integrator; 3] = [
+        Integrator::Zhai,
+        Integrator::NewmarkTrack,
+        Integrator::ZhaiPhysical,
+    ];
 
     /// The name in files and on the command line.
     pub fn name(self) -> &'static str {
         match self {
             Integrator::Zhai => "zhai",
             Integrator::NewmarkTrack => "newmark-track",
+            Integrator::ZhaiPhysical => "zhai-physical",
         }
     }
 
@@ -76,6 +86,11 @@ impl Integrator {
     /// Whether the track is integrated implicitly (at physical masses).
     pub fn implicit_track(self) -> bool {
         self == Integrator::NewmarkTrack
+    }
+
+    /// Whether the track is built at physical masses.
+    pub fn physical_track(self) -> bool {
+        self != Integrator::Zhai
     }
 }
 

@@ -128,8 +128,8 @@ pub struct Options {
     /// time). Sweeps set [`SettleRule::SWEEP`]; only steady winds settle.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub settle: Option<SettleRule>,
-    /// Time integration ([`crate::implicit`]): `zhai` (the paper's explicit method, default) or
-    /// `newmark-track` (the track implicit, issue 21 stage 1).
+    /// Time integration ([`crate::implicit`]): `zhai` (the paper's explicit method, default),
+    /// `newmark-track` (the track implicit, issue 21 stage 1) or `zhai-physical`.
     #[serde(default, skip_serializing_if = "Integrator::is_default")]
     pub integrator: Integrator,
 }

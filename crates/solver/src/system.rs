@@ -67,7 +67,7 @@ pub fn build_system_for(
             rail_half,
             speed,
             vehicle.wheelset_x,
-            if integrator.implicit_track() {
+            if integrator.physical_track() {
                 Inertia::Physical
             } else {
                 Inertia::Conditioned

@@ -98,7 +98,7 @@ fn a_bad_integrator_value_is_refused_naming_the_allowed_ones() {
         "{e}"
     );
     let e = "runge-kutta".parse::<Integrator>().unwrap_err();
-    assert!(e.contains("zhai, newmark-track"), "{e}");
+    assert!(e.contains("zhai, newmark-track, zhai-physical"), "{e}");
     assert_eq!(
         "newmark-track".parse::<Integrator>(),
         Ok(Integrator::NewmarkTrack)

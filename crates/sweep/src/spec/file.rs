@@ -59,7 +59,8 @@ pub struct SimulationSection {
     #[serde(default = "default_settled_stop", skip_serializing_if = "is_true")]
     pub settled_stop: bool,
     /// Time integration (SPEC §3.5): `zhai` (the paper's explicit method, the reference and
-    /// default) or `newmark-track` (the track implicit at physical masses; issue 21 stage 1).
+    /// default), `newmark-track` (the track implicit at physical masses; issue 21 stage 1) or
+    /// `zhai-physical` (Zhai's method at physical track masses, a reference; tiny steps).
     /// Skipped when default, so configuration hashes of existing sweeps do not change.
     #[serde(default, skip_serializing_if = "Integrator::is_default")]
     pub integrator: Integrator,
