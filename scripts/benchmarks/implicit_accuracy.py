@@ -9,7 +9,8 @@ import os
 X = os.environ.get("XWIND", "target/release/xwind")
 DUR = sys.argv[1] if len(sys.argv) > 1 else "1.5"
 CASES = [(300, 20), (300, 35), (200, 25), (400, 25)]
-RUNS = [("zhai", "5e-5"), ("zhai", "2.5e-5"), ("zhai", "1e-4"), ("newmark-track", "2.5e-5"),
+RUNS = [("zhai", "5e-5"), ("zhai", "2.5e-5"), ("zhai", "1e-4"), ("zhai-physical", "1.25e-5"),
+        ("newmark-track", "2.5e-5"),
         ("newmark-track", "4e-5"), ("newmark-track", "5e-5"), ("newmark-track", "6.25e-5")]
 KEYS = ["unloading", "nadal", "axle_sum", "bogie_side", "prudhomme", "overturning",
         "running_gear_unloading", "wheel_rise", "lv_time", "lv_distance"]
