@@ -34,6 +34,7 @@ pub mod contact;
 pub mod criteria;
 #[doc(hidden)]
 pub mod curve;
+mod divergence;
 #[doc(hidden)]
 pub mod equilibrium;
 pub mod implicit;
