@@ -134,15 +134,7 @@ fn undamped_track_conserves_energy() {
     tr.set_newmark(1e-4, NewmarkParams::AVERAGE_ACCELERATION)
         .unwrap();
     let nd = tr.n_dof();
-    let mut seed = 12345u64;
-    let mut rnd = || {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
-    let mut q: Vec<f64> = (0..nd).map(|_| 1e-4 * rnd()).collect();
-    let mut v: Vec<f64> = (0..nd).map(|_| 1e-2 * rnd()).collect();
+    let (mut q, mut v) = super::tests::random_state(&tr, &mut super::tests::Lcg(12345));
     let mut a = vec![0.0; nd];
     let zero_loads: PerWheel<RailLoad> = [[RailLoad::default(); 2]; 4];
     tr.accelerations(0.0, &q, &v, &zero_loads, &mut a);

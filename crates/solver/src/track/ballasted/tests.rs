@@ -10,9 +10,9 @@ fn default_track(n: u32, cutoff: f64) -> BallastedTrack {
 }
 
 /// Deterministic pseudo-random numbers in [−1, 1) (no external crate).
-struct Lcg(u64);
+pub(super) struct Lcg(pub(super) u64);
 impl Lcg {
-    fn next(&mut self) -> f64 {
+    pub(super) fn next(&mut self) -> f64 {
         self.0 = self
             .0
             .wrapping_mul(6364136223846793005)
@@ -21,7 +21,7 @@ impl Lcg {
     }
 }
 
-fn random_state(tr: &BallastedTrack, rng: &mut Lcg) -> (Vec<f64>, Vec<f64>) {
+pub(super) fn random_state(tr: &BallastedTrack, rng: &mut Lcg) -> (Vec<f64>, Vec<f64>) {
     let n = tr.n_dof();
     let q = (0..n).map(|_| 1e-4 * rng.next()).collect();
     let v = (0..n).map(|_| 1e-2 * rng.next()).collect();
