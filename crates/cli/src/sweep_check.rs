@@ -19,8 +19,34 @@ fn seconds_per_run(spec: &SweepSpec) -> f64 {
         TrackKind::Rigid => 0.22,
     };
     let sim = &spec.simulation;
+    // Steps per run, averaged over the grid speeds (they differ only for "auto" below the
+    // stability limit).
+    let speeds = &spec.grid.vehicle_speed_kmh;
     let dt = sim.dt_s.seconds(&spec.model, sim.integrator);
-    base * (sim.wind_entry_s + sim.duration_s) / 3.2 * (1e-4 / dt)
+    let below = spec.steps_below_limit();
+    let steps: f64 = speeds
+        .iter()
+        .map(|v| 1.0 / below.iter().find(|(b, _)| b == v).map_or(dt, |&(_, d)| d))
+        .sum::<f64>()
+        / speeds.len().max(1) as f64;
+    base * (sim.wind_entry_s + sim.duration_s) / 3.2 * (1e-4 * steps)
+}
+
+/// What `"dt_s": "auto"` takes, in words: the evaluation's step, and the speeds whose stability
+/// limit is below it with their steps.
+fn auto_step_words(spec: &SweepSpec) -> String {
+    let below = spec.steps_below_limit();
+    if below.is_empty() {
+        return String::from(" (auto: the step of the evaluation)");
+    }
+    let list: Vec<String> = below
+        .iter()
+        .map(|(v, dt)| format!("{dt:.4e} s at {v} km/h"))
+        .collect();
+    format!(
+        " (auto: the step of the evaluation; below the stability limit {})",
+        list.join(", ")
+    )
 }
 
 /// A duration in words: `45 s`, `3.8 min`, `1.6 h`.
@@ -68,8 +94,8 @@ pub fn report(spec: &SweepSpec, file: &Path, jobs: usize) {
             .dt_s
             .seconds(&spec.model, spec.simulation.integrator),
         match spec.simulation.dt_s {
-            xwind_sweep::TimeStep::Auto(_) => " (auto: the step of the evaluation)",
-            xwind_sweep::TimeStep::Seconds(_) => "",
+            xwind_sweep::TimeStep::Auto(_) => auto_step_words(spec),
+            xwind_sweep::TimeStep::Seconds(_) => String::new(),
         },
         spec.simulation.wind_entry_s + spec.simulation.duration_s
     );

@@ -37,17 +37,20 @@ pub fn load_spec(path: &Path) -> anyhow::Result<SweepSpec> {
 
 /// Check the model against every grid speed before any run (time-step stability, profiles, …).
 fn preflight(spec: &SweepSpec, path: &Path) -> anyhow::Result<()> {
-    let options = Options {
-        dt_s: spec
-            .simulation
-            .dt_s
-            .seconds(&spec.model, spec.simulation.integrator),
-        history_interval_s: None,
-        stop_at_derailment: true,
-        integrator: spec.simulation.integrator,
-        ..Options::default()
-    };
     for &v in &spec.grid.vehicle_speed_kmh {
+        let refused = |e: xwind_solver::InputError| {
+            BadInput(format!(
+                "{}: at vehicle_speed_kmh {v}: simulation.{e}",
+                path.display()
+            ))
+        };
+        let options = Options {
+            dt_s: spec.time_step_at(v).map_err(refused)?,
+            history_interval_s: None,
+            stop_at_derailment: true,
+            integrator: spec.simulation.integrator,
+            ..Options::default()
+        };
         let sc = Scenario {
             vehicle_speed_kmh: v,
             wind_speed_ms: 0.0,
@@ -55,12 +58,7 @@ fn preflight(spec: &SweepSpec, path: &Path) -> anyhow::Result<()> {
             wind_entry_s: spec.simulation.wind_entry_s,
             duration_s: spec.simulation.duration_s,
         };
-        xwind_solver::preflight(&spec.model, &sc, &options).map_err(|e| {
-            BadInput(format!(
-                "{}: at vehicle_speed_kmh {v}: simulation.{e}",
-                path.display()
-            ))
-        })?;
+        xwind_solver::preflight(&spec.model, &sc, &options).map_err(refused)?;
     }
     Ok(())
 }

@@ -16,7 +16,7 @@ use crate::grid::GridPoint;
 use crate::manifest::SimulatedTime;
 use crate::search::record::RunRecord;
 use crate::search::schedule::LoadIndex;
-use crate::spec::SimulationSection;
+use crate::spec::{SimulationSection, TimeStep};
 
 /// Runs one simulation. Implementations must be deterministic (same point and wind → same
 /// record) for resume and thread-count independence to hold.
@@ -73,6 +73,8 @@ pub struct SolverSimulator {
     pub overturning: SteadyOverturning,
     /// Recently built preludes, by grid point index (at most [`PRELUDES_KEPT`]).
     preludes: Arc<Mutex<Kept>>,
+    /// The steps of `"dt_s": "auto"` worked out so far, (km/h, s).
+    steps: Arc<Mutex<Vec<(f64, f64)>>>,
     /// Simulated time of the runs so far.
     counts: Arc<Counts>,
 }
@@ -139,6 +141,7 @@ impl SolverSimulator {
             simulate,
             share_prelude: false,
             preludes: Arc::new(Mutex::new(Vec::new())),
+            steps: Arc::new(Mutex::new(Vec::new())),
             counts: Arc::new(Counts::default()),
         }
     }
@@ -152,18 +155,50 @@ impl SolverSimulator {
         }
     }
 
-    /// The prelude of `point` (built from `scenario` if not kept).
-    fn prelude(&self, point: &GridPoint, scenario: &Scenario) -> Result<Arc<Prelude>, InputError> {
+    /// The step of the runs at `vehicle_speed_kmh` where it is not [`Self::options`]' (a
+    /// `"dt_s": "auto"` below the stability limit at that speed, [`TimeStep::at_speed`]); worked
+    /// out once per speed.
+    fn step_at(&self, vehicle_speed_kmh: f64) -> Result<Option<f64>, InputError> {
+        if !matches!(self.simulation.dt_s, TimeStep::Auto(_)) {
+            return Ok(None);
+        }
+        let lock = || self.steps.lock().unwrap_or_else(|e| e.into_inner());
+        let known = lock()
+            .iter()
+            .find(|(v, _)| *v == vehicle_speed_kmh)
+            .map(|&(_, dt)| dt);
+        let dt = match known {
+            Some(dt) => dt,
+            None => {
+                let dt = self.simulation.dt_s.at_speed(
+                    &self.model,
+                    self.simulation.integrator,
+                    vehicle_speed_kmh,
+                )?;
+                lock().push((vehicle_speed_kmh, dt));
+                dt
+            }
+        };
+        Ok((dt != self.options.dt_s).then_some(dt))
+    }
+
+    /// The prelude of `point` (built from `scenario` with `options` if not kept).
+    fn prelude(
+        &self,
+        point: &GridPoint,
+        scenario: &Scenario,
+        options: &Options,
+    ) -> Result<Arc<Prelude>, InputError> {
         let kept = |list: &Kept| {
             list.iter()
-                .find(|(i, p)| *i == point.index && p.fits(&self.model, scenario, &self.options))
+                .find(|(i, p)| *i == point.index && p.fits(&self.model, scenario, options))
                 .map(|(_, p)| Arc::clone(p))
         };
         if let Some(p) = kept(&self.preludes.lock().unwrap_or_else(|e| e.into_inner())) {
             return Ok(p);
         }
         // Built outside the lock: other points' runs go on meanwhile.
-        let p = Arc::new(Prelude::new(&self.model, scenario, &self.options)?);
+        let p = Arc::new(Prelude::new(&self.model, scenario, options)?);
         let mut list = self.preludes.lock().unwrap_or_else(|e| e.into_inner());
         list.retain(|(i, _)| *i != point.index);
         if list.len() >= PRELUDES_KEPT {
@@ -193,17 +228,22 @@ impl Simulator for SolverSimulator {
         stop: StopWhen,
     ) -> Result<RunRecord, InputError> {
         let scenario = self.scenario(point, wind_ms);
+        let at_speed;
+        let options = match self.step_at(point.vehicle_speed_kmh)? {
+            Some(dt_s) => {
+                at_speed = Options {
+                    dt_s,
+                    ..self.options.clone()
+                };
+                &at_speed
+            }
+            None => &self.options,
+        };
         let outcome = if self.share_prelude {
-            let prelude = self.prelude(point, &scenario)?;
-            xwind_solver::simulate_from_until(
-                &prelude,
-                &self.model,
-                &scenario,
-                &self.options,
-                stop,
-            )?
+            let prelude = self.prelude(point, &scenario, options)?;
+            xwind_solver::simulate_from_until(&prelude, &self.model, &scenario, options, stop)?
         } else {
-            (self.simulate)(&self.model, &scenario, &self.options, stop)?
+            (self.simulate)(&self.model, &scenario, options, stop)?
         };
         self.counts.add(&outcome);
         Ok(RunRecord::from_outcome(&outcome))

@@ -502,6 +502,45 @@ fn dt_auto_takes_the_step_of_the_evaluation() {
     );
 }
 
+#[test]
+fn a_sweep_with_dt_auto_takes_a_smaller_step_at_speeds_below_the_stability_limit() {
+    // Ballasted track, 60 and 300 km/h: with a numeric 1e-4 s the sweep is refused before any
+    // run at 60 km/h (its explicit limit is lower); with "auto" it is valid and says which step
+    // 60 km/h takes (1e-4/3 s, the step `simulate --dt-s auto` takes there).
+    let dir = tempdir("auto-sweep");
+    let file = |dt: &str| {
+        let p = dir.join(format!("s{}.json", dt.len()));
+        std::fs::write(
+            &p,
+            format!(
+                r#"{{ "name": "low", "simulation": {{ "dt_s": {dt} }},
+                     "grid": {{ "vehicle_speed_kmh": [60, 300], "attack_angle_deg": [90] }},
+                     "wind_speed_ms": {{ "max": 40 }} }}"#
+            ),
+        )
+        .unwrap();
+        p
+    };
+    let check = |p: &Path| run_xwind(&["sweep", "--check", p.to_str().unwrap()]);
+    let (code, _, err) = check(&file("1e-4"));
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        err.contains("at vehicle_speed_kmh 60: simulation.dt_s")
+            && err.contains("beyond the explicit stability limit"),
+        "{err}"
+    );
+    let (code, out, err) = check(&file(r#""auto""#));
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        out.contains(
+            "Δt = 0.0001 s (auto: the step of the evaluation; below the stability limit \
+             3.3333e-5 s at 60 km/h)"
+        ),
+        "{out}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 /// Run `xwind` with `args`; (exit code, stdout, stderr).
 fn run_xwind(args: &[&str]) -> (Option<i32>, String, String) {
     let out = xwind().args(args).output().unwrap();

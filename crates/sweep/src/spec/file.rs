@@ -47,7 +47,8 @@ pub struct SimulationSection {
     /// Integration time step, s (default 1e-4; allowed 1e-7 … 1e-2, and below the model's
     /// stability limit, which the solver checks), or `"auto"`: the step the evaluation allows
     /// (`xwind_solver::accurate_step`: 5e-4 s on the rigid track with filtered criteria, else
-    /// 1e-4 s), refused before any run at a grid speed whose stability limit is below it.
+    /// 1e-4 s), and at a grid speed whose stability limit is below that step the largest 1e-4/n s
+    /// below the limit (low speeds on the ballasted track).
     #[serde(default = "default_dt")]
     pub dt_s: TimeStep,
     /// Time at which the car body enters the wind, s (default 0.2; allowed 0 … 10).
@@ -108,6 +109,30 @@ impl TimeStep {
         match self {
             TimeStep::Seconds(s) => s,
             TimeStep::Auto(_) => xwind_solver::accurate_step(model, integrator),
+        }
+    }
+
+    /// The step of a run of `model` with `integrator` at `vehicle_speed_kmh`, s: the given one;
+    /// for `"auto"` [`Self::seconds`] where the model's stability limit at that speed allows it,
+    /// else the default step's rule below the limit, 1e-4/n s
+    /// ([`xwind_solver::step_for_evaluation`], as `xwind simulate --dt-s auto`). The limit falls
+    /// at low speeds (the creep damping on the rail, f22/V), so the grid's low speeds can take a
+    /// smaller step than its high ones. Errors where the model cannot be built at that speed.
+    pub fn at_speed(
+        self,
+        model: &xwind_solver::Model,
+        integrator: Integrator,
+        vehicle_speed_kmh: f64,
+    ) -> Result<f64, xwind_solver::InputError> {
+        match self {
+            TimeStep::Seconds(s) => Ok(s),
+            TimeStep::Auto(_) => {
+                let scenario = Scenario {
+                    vehicle_speed_kmh,
+                    ..Scenario::default()
+                };
+                xwind_solver::step_for_evaluation(model, &scenario, integrator)
+            }
         }
     }
 }

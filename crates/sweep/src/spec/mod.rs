@@ -247,8 +247,36 @@ impl SweepSpec {
         config_hash(&self.hash_input())
     }
 
+    /// The time step of the runs at grid speed `vehicle_speed_kmh`, s ([`TimeStep::at_speed`]).
+    pub fn time_step_at(&self, vehicle_speed_kmh: f64) -> Result<f64, xwind_solver::InputError> {
+        self.simulation
+            .dt_s
+            .at_speed(&self.model, self.simulation.integrator, vehicle_speed_kmh)
+    }
+
+    /// The grid speeds whose step differs from the evaluation's (`"dt_s": "auto"` below the
+    /// stability limit), as (km/h, s) in grid order; empty for a numeric step. A speed whose
+    /// model cannot be built is left out (the sweep refuses it before any run).
+    pub fn steps_below_limit(&self) -> Vec<(f64, f64)> {
+        if !matches!(self.simulation.dt_s, TimeStep::Auto(_)) {
+            return Vec::new();
+        }
+        let step = self
+            .simulation
+            .dt_s
+            .seconds(&self.model, self.simulation.integrator);
+        self.grid
+            .vehicle_speed_kmh
+            .iter()
+            .filter_map(|&v| self.time_step_at(v).ok().map(|dt| (v, dt)))
+            .filter(|&(_, dt)| dt != step)
+            .collect()
+    }
+
     /// The simulation section as hashed: as written, and with `"dt_s": "auto"` also the step it
-    /// stands for (`dt_s_auto`), so that a change of that rule changes the hash.
+    /// stands for (`dt_s_auto`) and, where a grid speed's stability limit is below it, that
+    /// speed's step (`dt_s_auto_below_limit`, [km/h, s] pairs; absent when there is none), so
+    /// that a change of either rule changes the hash.
     fn simulation_hash_input(&self) -> Value {
         let mut v = json!(self.simulation);
         if let TimeStep::Auto(_) = self.simulation.dt_s {
@@ -256,6 +284,10 @@ impl SweepSpec {
                 .simulation
                 .dt_s
                 .seconds(&self.model, self.simulation.integrator));
+            let below = self.steps_below_limit();
+            if !below.is_empty() {
+                v["dt_s_auto_below_limit"] = json!(below);
+            }
         }
         v
     }

@@ -182,3 +182,59 @@ fn the_shared_prelude_gives_the_records_of_runs_from_scratch() {
         );
     }
 }
+
+/// A solver stand-in that reports the step it was given (as an input error, the one thing a
+/// [`SimulateFn`](xwind_sweep::SimulateFn) can hand back without an outcome).
+fn report_step(
+    _m: &Model,
+    _sc: &Scenario,
+    opt: &Options,
+    _stop: StopWhen,
+) -> Result<Outcome, InputError> {
+    Err(InputError::new("step", format!("{:e}", opt.dt_s)))
+}
+
+#[test]
+fn auto_takes_a_smaller_step_only_at_speeds_whose_stability_limit_is_below_it() {
+    // `"dt_s": "auto"` on the ballasted track: the default 1e-4 s where the explicit limit allows
+    // it; at 60 km/h the creep damping on the rail puts the limit below 1e-4 s, and the runs there
+    // take the largest 1e-4/n below it (as `xwind simulate --dt-s auto` does), not a refusal.
+    let model = Model::default_model();
+    let section = SimulationSection {
+        duration_s: 0.1,
+        dt_s: TimeStep::Auto(xwind_sweep::AutoStep::Auto),
+        wind_entry_s: 0.1,
+        settled_stop: false,
+        integrator: xwind_solver::Integrator::Zhai,
+    };
+    let sim = SolverSimulator::new(model.clone(), section, report_step);
+    let step_at = |v: f64| {
+        let p = GridPoint {
+            vehicle_speed_kmh: v,
+            ..point()
+        };
+        let e = sim.run(&p, 20.0, StopWhen::NEVER).unwrap_err();
+        assert_eq!(e.key, "step");
+        e.message.parse::<f64>().unwrap()
+    };
+    let limit = |v: f64| {
+        let sc = Scenario {
+            vehicle_speed_kmh: v,
+            ..Scenario::default()
+        };
+        xwind_solver::stability_limit_s(&model, &sc).unwrap()
+    };
+    assert!(limit(300.0) >= 1e-4);
+    assert_eq!(step_at(300.0), 1e-4);
+    let l60 = limit(60.0);
+    assert!(l60 < 1e-4, "the case needs a limit below 1e-4 s: {l60:e}");
+    let n = (1e-4 / l60).ceil();
+    let dt = step_at(60.0);
+    assert!((dt - 1e-4 / n).abs() <= 1e-18, "{dt:e} against 1e-4/{n}");
+    assert!(
+        dt <= l60 && 1e-4 / (n - 1.0) > l60,
+        "largest 1e-4/n below {l60:e}"
+    );
+    // Asked again (the cache), the same.
+    assert_eq!(step_at(60.0), dt);
+}

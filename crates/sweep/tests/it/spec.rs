@@ -544,3 +544,41 @@ fn dt_auto_is_the_step_of_the_evaluation_and_enters_the_hash() {
         "{e}"
     );
 }
+
+#[test]
+fn dt_auto_below_the_stability_limit_enters_the_hash_per_speed() {
+    // A ballasted grid from 60 km/h with `"dt_s": "auto"`: 60 km/h takes a step below 1e-4 s
+    // (its explicit limit is lower), 300 km/h the evaluation's 1e-4 s; the hash names the speed's
+    // step, and a grid without a low speed hashes none.
+    let sweep = |speeds: &str| {
+        format!(
+            r#"{{ "name": "a", "simulation": {{ "dt_s": "auto" }},
+                 "grid": {{ "vehicle_speed_kmh": {speeds}, "attack_angle_deg": [90] }},
+                 "wind_speed_ms": {{ "max": 40 }} }}"#
+        )
+    };
+    let low = SweepSpec::from_json(&sweep("[60, 300]")).unwrap();
+    let high = SweepSpec::from_json(&sweep("[300]")).unwrap();
+    let below = low.steps_below_limit();
+    assert_eq!(below.len(), 1, "{below:?}");
+    let (v, dt) = below[0];
+    assert_eq!(v, 60.0);
+    assert!(
+        dt < 1e-4 && (1e-4 / dt - (1e-4 / dt).round()).abs() < 1e-9,
+        "{dt:e}"
+    );
+    assert_eq!(low.time_step_at(60.0).unwrap(), dt);
+    assert_eq!(low.time_step_at(300.0).unwrap(), 1e-4);
+    assert_eq!(
+        low.hash_input()["simulation"]["dt_s_auto_below_limit"],
+        json!([[60.0, dt]])
+    );
+    assert!(high.steps_below_limit().is_empty());
+    assert!(high.hash_input()["simulation"]
+        .get("dt_s_auto_below_limit")
+        .is_none());
+    // A numeric step has no per-speed steps (the preflight refuses a speed it is too large for).
+    let fixed = SweepSpec::from_json(&sweep("[60, 300]").replace(r#""auto""#, "1e-4")).unwrap();
+    assert!(fixed.steps_below_limit().is_empty());
+    assert_eq!(fixed.time_step_at(60.0).unwrap(), 1e-4);
+}
