@@ -3,11 +3,12 @@
 //!
 //! The check: the heap blocks allocated by a whole run (set-up, static solve, summary) do not
 //! depend on how long it runs (after a first run of the case, which also fills what is built once
-//! per process). A run 0.25 s longer takes 2500 more steps at 1e-4 s; one
-//! allocation per step or per contact scan would add thousands of blocks, one per output sample
-//! or criterion update tens. Measured with the built-in model at 300 km/h, 90°, 20 m/s: the same
-//! block count for 0.05 s and 0.30 s after the wind entry on every case below (a run to 35 m/s
-//! adds two blocks between 0.8 and 1.6 s: event records, not the loop; not a case here).
+//! per process). A run 0.25 s longer takes 2500 more steps at 1e-4 s; one allocation per step or
+//! per contact scan would add thousands of blocks, one per output sample or criterion update tens.
+//! Measured with the built-in model at 300 km/h, 90°, 20 m/s: the same block count for 0.05 s and
+//! 0.30 s after the wind entry on every case below. The strip normal law allocated its list of
+//! segments at every contact evaluation until that list became a per-thread work buffer. A run to
+//! 35 m/s adds two blocks between 0.8 and 1.6 s (event records, not the loop; not a case here).
 
 use xwind_solver::{
     simulate, ChineseHat, CriteriaFilterKind, Integrator, Model, Options, Scenario, TrackKind,
@@ -44,6 +45,8 @@ fn the_time_step_loop_does_not_allocate() {
         mean_ramp_s: 0.1,
         ..ChineseHat::default()
     });
+    let mut strip = ballasted.clone();
+    strip.contact.normal_law = xwind_solver::model::NormalLaw::Strip;
     let mut turbulent = rigid.clone();
     turbulent.wind = WindScenario::Turbulent(xwind_solver::Turbulent::default());
     let zhai = Options::default();
@@ -59,6 +62,7 @@ fn the_time_step_loop_does_not_allocate() {
         ("rigid, chinese hat gust", &gust, &zhai),
         ("rigid, turbulent wind", &turbulent, &zhai),
         ("ballasted, newmark-track", &ballasted, &newmark),
+        ("ballasted, strip normal law", &strip, &zhai),
     ];
     for (name, model, options) in cases {
         // A first run fills what is built once per process (embedded tables), then the two.

@@ -72,6 +72,18 @@ const SUB: usize = 8;
 /// Number of averaged attributes.
 const NA: usize = 14;
 
+/// A node of the strip: (g, g', attributes).
+type Node = (f64, f64, [f64; NA]);
+
+/// A selected segment: its length, its two nodes and the interpolated gaps at its midpoints.
+type Segment = (f64, Node, Node, [f64; SUB]);
+
+thread_local! {
+    /// The work list of [`ContactGeometry::strip_point`], kept per thread so that a contact
+    /// evaluation does not allocate (SPEC §9: no allocation in the time-step loop).
+    static SEGMENTS: std::cell::RefCell<Vec<Segment>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The attributes of a contact point that the strip averages.
 fn attrs(p: &GapPoint) -> [f64; NA] {
     [
@@ -138,6 +150,23 @@ impl ContactGeometry {
         if k1 < k0 + 2 {
             return *gp;
         }
+        // The selected segments go into a per-thread work list: no allocation per evaluation.
+        SEGMENTS.with_borrow_mut(|segs| {
+            segs.clear();
+            self.strip_mean(c, gp, (k0, k1), segs)
+        })
+    }
+
+    /// [`Self::strip_point`] over the nodes `k0..k1`, with `segs` the work list of the selected
+    /// segments.
+    fn strip_mean(
+        &self,
+        c: &PoseCtx,
+        gp: &GapPoint,
+        (k0, k1): (usize, usize),
+        segs: &mut Vec<Segment>,
+    ) -> GapPoint {
+        let nodes = &self.strip_samples;
         let sel = gp.gap * (1.0 - EPSILON) + SELECT_MARGIN;
         let sampled = |k: usize| {
             let [yw, z, dz] = nodes[k];
@@ -150,8 +179,6 @@ impl ContactGeometry {
             (g, d, attrs(&self.point(c, gp.zone, yw, g, t, yl)))
         };
         // Pass 1: the selected segments' interpolated gaps at the midpoints, and their minimum.
-        type Node = (f64, f64, [f64; NA]);
-        let mut segs: Vec<(f64, Node, Node, [f64; SUB])> = Vec::new();
         let mut g_min = f64::INFINITY;
         let mut g_prev = sampled(k0);
         let mut node: Option<(usize, Node)> = None;
@@ -195,7 +222,7 @@ impl ContactGeometry {
         let thr = g_min * (1.0 - EPSILON);
         let mut sum_w = 0.0;
         let mut sum = [0.0; NA];
-        for (h, (_, _, xa), (_, _, xb), gs) in &segs {
+        for (h, (_, _, xa), (_, _, xb), gs) in segs.iter() {
             // The attributes are linear in s within a segment: two weight moments per segment.
             let (mut w0, mut w1) = (0.0, 0.0);
             for (j, &g) in gs.iter().enumerate() {
