@@ -380,7 +380,8 @@ pub enum IntegratorArg {
     #[default]
     Zhai,
     /// Vehicle on Zhai's method, track on Newmark's average acceleration method at physical
-    /// masses, contact explicit (issue 21 stage 1; not yet accepted as default).
+    /// masses, the contact implicit in the rail (issue 21 stages 1 and 3; not yet accepted as
+    /// default).
     NewmarkTrack,
     /// Zhai's method on the track at physical masses (the explicit reference of the
     /// physical-mass model; needs a very small step).

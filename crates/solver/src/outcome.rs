@@ -420,7 +420,7 @@ pub struct Outcome {
 }
 
 /// What a run computed, in counts that do not depend on the machine or its load.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Work {
     /// Time steps (from t = 0, a run continued from a prelude included).
     pub steps: u64,
@@ -428,4 +428,7 @@ pub struct Work {
     pub contact_evaluations: u64,
     /// Of them, full scans of the wheel profile.
     pub contact_scans: u64,
+    /// `newmark-track`: the implicit contact's counts (iterations, Jacobians, unconverged steps;
+    /// [`crate::implicit::ContactSolveStats`]); zero for the other integrators.
+    pub contact_solve: crate::implicit::ContactSolveStats,
 }

@@ -8,7 +8,7 @@ use crate::criteria::{Judge, JudgeSetup, StopWhen};
 use crate::divergence::{diverged, TRACK_CHECK_EVERY};
 use crate::equilibrium::static_equilibrium;
 use crate::error::InputError;
-use crate::implicit::{Integrator, StaggeredNewmark};
+use crate::implicit::{Integrator, NewmarkTrackStep};
 use crate::integrator::{Dynamics, Zhai, ZhaiState};
 use crate::model::Model;
 use crate::outcome::{
@@ -231,7 +231,7 @@ struct Run {
     zhai: Zhai,
     st: ZhaiState,
     /// The staggered implicit-track step (`None`: Zhai's method for everything).
-    staggered: Option<StaggeredNewmark>,
+    staggered: Option<NewmarkTrackStep>,
     p0_flat: [f64; 8],
     p0: [[f64; 2]; 4],
     judge: Judge,
@@ -325,7 +325,7 @@ impl Run {
 
         let zhai = Zhai::new(options.dt_s);
         let st = zhai.start(&mut sys, 0.0, eq.q.clone(), v0, eq.y.clone());
-        let staggered = StaggeredNewmark::for_run(options.integrator, &zhai, &mut sys)?;
+        let staggered = NewmarkTrackStep::for_run(options.integrator, &zhai, &mut sys)?;
         let history = options.history_interval_s.map(|_| History {
             columns: channels::history_columns(),
             rows: Vec::new(),
@@ -433,6 +433,7 @@ impl Run {
             mut status,
             curve,
             settled_at_s,
+            staggered,
             ..
         } = self;
         if let Some(ev) = judge.derailment() {
@@ -513,6 +514,7 @@ impl Run {
             steps: st.steps,
             contact_evaluations: sys.work.evaluations,
             contact_scans: sys.work.scans,
+            contact_solve: staggered.map(|s| s.contact.stats).unwrap_or_default(),
         };
         Outcome {
             summary,

@@ -25,9 +25,9 @@ pub struct StabilityLimit {
     pub creep_lambda: f64,
     /// Shortest relaxation time of the vehicle's series dampers, s.
     pub damper_tau_s: f64,
-    /// The contact is explicit and staggered against an implicit track
-    /// ([`crate::implicit::staggered_limit`]: half Zhai's limit for the contact and creep terms).
-    pub staggered: bool,
+    /// The contact is implicit in an implicitly integrated track ([`crate::implicit`]): the
+    /// contact and creep terms are those of the explicit vehicle, on the wheelset alone.
+    pub implicit_contact: bool,
 }
 
 impl StabilityLimit {
@@ -43,8 +43,8 @@ impl StabilityLimit {
 
     /// The explicit limit of the scheme for (ω, λ), s.
     fn limit(&self, omega: f64, lambda: f64) -> f64 {
-        if self.staggered {
-            crate::implicit::staggered_limit(omega, lambda)
+        if self.implicit_contact {
+            crate::implicit::implicit_contact_limit(omega, lambda)
         } else {
             zhai_limit(omega, lambda)
         }
@@ -70,9 +70,10 @@ impl StabilityLimit {
 
     /// The stability rule of the scheme, in words, for error messages.
     pub fn rule(&self) -> &'static str {
-        if self.staggered {
-            "the staggered contact of `newmark-track` needs (ωΔt)² + 2λΔt < 1 for the contact \
-             and creep terms"
+        if self.implicit_contact {
+            "the vehicle of `newmark-track` (Zhai's method, the rail side of the contact \
+             implicit) needs (ωΔt)²/4 + λΔt < 1 for the Hertz spring and the creep damping on \
+             the wheelset"
         } else {
             "Zhai's method needs (ωΔt)²/4 + λΔt < 1 for every mode"
         }
@@ -83,8 +84,13 @@ impl StabilityLimit {
         let dt = self.dt_s();
         if dt == self.creep_s() {
             format!(
-                "set by the creep damping f22/V of the wheels on the rail, λ = {:.0} 1/s, which \
+                "set by the creep damping f22/V of the wheels on the {}, λ = {:.0} 1/s, which \
                  grows as the speed falls",
+                if self.implicit_contact {
+                    "wheelset"
+                } else {
+                    "rail"
+                },
                 self.creep_lambda
             )
         } else if dt == self.track_s() {
@@ -121,6 +127,8 @@ impl StabilityLimit {
 ///   lateral stiffness is in the track term, and on the tread the Hertz spring acts across the
 ///   creep direction). λ_c ∝ 1/V on the light rail: this is what binds below ≈ 250 km/h.
 /// - **Series dampers**: first order, Δt < τ_min.
+/// - **`newmark-track`** (the track implicit, the contact implicit in the rail): no track term;
+///   the contact and creep terms on the wheelset alone ([`crate::implicit::implicit_contact_limit`]).
 pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> StabilityLimit {
     let p0 = sys.vehicle.weight_share();
     let g = crate::contact::hertz::hertz_constant(
@@ -132,20 +140,25 @@ pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> StabilityLimit {
     let k = 1.5 * (3.0 * p0).powf(1.0 / 3.0) / g;
     let ws = &sys.vehicle.bodies[wheelset_body(0)];
     let s0 = sys.vehicle.rolling_circle_half_spacing;
-    let mut m = ws.mass.min(ws.inertia[0] / (s0 * s0));
-    if let Some(mr) = sys.track.point_modal_mass_kg() {
-        m = 1.0 / (1.0 / m + 1.0 / mr);
-    }
     let f22 = sys.contact.centred_creep_coefficients(p0).f22;
-    let inv_lateral_mass = 2.0 / ws.mass
-        + sys
-            .track
-            .lateral_point_modal_mass_kg()
-            .map_or(0.0, |mr| 1.0 / mr);
+    let implicit = sys.track_implicit;
+    let (m, inv_lateral_mass) = if implicit {
+        // NOTE (`crate::implicit::contact`): the rail side of the contact is implicit; the
+        // wheelset (explicit) bounces and rolls on its two wheels' springs, ω² = 2k/m_w and
+        // 2k·s0²/I_x, and carries two wheels' creep dampers, λ = 2·(f22/V)/m_w.
+        (0.5 * ws.mass.min(ws.inertia[0] / (s0 * s0)), 2.0 / ws.mass)
+    } else {
+        let mut m = ws.mass.min(ws.inertia[0] / (s0 * s0));
+        if let Some(mr) = sys.track.point_modal_mass_kg() {
+            m = 1.0 / (1.0 / m + 1.0 / mr);
+        }
+        let lateral = sys.track.lateral_point_modal_mass_kg();
+        (m, 2.0 / ws.mass + lateral.map_or(0.0, |mr| 1.0 / mr))
+    };
     StabilityLimit {
         // NOTE: an implicitly integrated track (`crate::implicit`) has no explicit limit of its
-        // own; the contact and creep terms then see its physical point masses.
-        track_omega: if sys.track_implicit {
+        // own.
+        track_omega: if implicit {
             0.0
         } else {
             sys.track.max_angular_frequency()
@@ -153,6 +166,6 @@ pub fn stability_limit(sys: &CoupledSystem, model: &Model) -> StabilityLimit {
         contact_omega: (k / m).sqrt(),
         creep_lambda: f22 / sys.speed.max(1e-3) * inv_lateral_mass,
         damper_tau_s: sys.vehicle.min_damper_time_constant(),
-        staggered: sys.track_implicit,
+        implicit_contact: implicit,
     }
 }

@@ -356,7 +356,12 @@ impl CoupledSystem {
     /// Evaluate all wheel–rail contacts for vehicle state (q, v) with the current rail motion; adds
     /// the wheelset generalized forces to `force` and stores the rail loads.
     pub(crate) fn contact_forces(&mut self, q: &[f64], v: &[f64], force: &mut [f64; N_DOF]) {
-        let speed = self.speed;
+        let scan = self.next_contact_scan();
+        self.contact_forces_scan(q, v, scan, force);
+    }
+
+    /// Count one evaluation of the system for the scan interval: whether it is due to scan.
+    pub(crate) fn next_contact_scan(&mut self) -> bool {
         let stateless = self.contact_scan_interval <= 1;
         if !stateless && self.memo.iter().any(Option::is_some) {
             // Tracking between scans: results depend on the previous step, nothing is reused.
@@ -364,6 +369,22 @@ impl CoupledSystem {
         }
         let scan = stateless || self.evals.is_multiple_of(self.contact_scan_interval);
         self.evals += 1;
+        scan
+    }
+
+    /// [`Self::contact_forces`] with the scan decided by the caller (always, while every
+    /// evaluation scans) and the evaluation count left alone: the repeated evaluations of one
+    /// implicit step ([`crate::implicit`]).
+    pub(crate) fn contact_forces_scan(
+        &mut self,
+        q: &[f64],
+        v: &[f64],
+        scan: bool,
+        force: &mut [f64; N_DOF],
+    ) {
+        let speed = self.speed;
+        let stateless = self.contact_scan_interval <= 1;
+        let scan = scan || stateless;
         for w in 0..4 {
             let b = wheelset_body(w);
             let r = 5 * b..5 * b + 5;
@@ -451,6 +472,33 @@ impl Dynamics for CoupledSystem {
 
     fn eval(&mut self, t: f64, q: &[f64], v: &[f64], y: &[f64], a: &mut [f64], ydot: &mut [f64]) {
         self.update_rail_motion(t, q, v);
+        let mut force = self.vehicle_forces(t, q, v, y, ydot);
+        self.contact_forces(q, v, &mut force);
+        self.vehicle_accelerations(t, force, a);
+        if self.track_implicit {
+            return;
+        }
+        self.track.accelerations(
+            t,
+            &q[N_DOF..],
+            &v[N_DOF..],
+            &self.rail_loads,
+            &mut a[N_DOF..],
+        );
+    }
+}
+
+impl CoupledSystem {
+    /// The vehicle's own generalized forces at (t, q, v, y) (suspension, gyroscopic; no contact,
+    /// no wind) and its auxiliary rates `ydot`: the first part of [`Dynamics::eval`].
+    pub(crate) fn vehicle_forces(
+        &mut self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        y: &[f64],
+        ydot: &mut [f64],
+    ) -> [f64; N_DOF] {
         let mut force = self.force;
         if let Some(tr) = &self.transition {
             self.frame_yaw_rate = crate::curve::transition::vehicle_forces(
@@ -467,7 +515,12 @@ impl Dynamics for CoupledSystem {
             self.vehicle.forces(q, v, y, &mut force, ydot);
         }
         self.vehicle.add_gyroscopic(self.speed, v, &mut force);
-        self.contact_forces(q, v, &mut force);
+        force
+    }
+
+    /// The last part of [`Dynamics::eval`]: the wind loads at `t` added to the vehicle's forces
+    /// `force` (its own and the contact's), and its accelerations into `a`.
+    pub(crate) fn vehicle_accelerations(&mut self, t: f64, mut force: [f64; N_DOF], a: &mut [f64]) {
         let (w, on) = match &self.wind_field {
             None => {
                 let ramp = self.wind_ramp(t);
@@ -489,16 +542,12 @@ impl Dynamics for CoupledSystem {
             a[i] = force[i] * self.vehicle.inv_mass[i];
         }
         self.force = force;
-        if self.track_implicit {
-            return;
-        }
-        self.track.accelerations(
-            t,
-            &q[N_DOF..],
-            &v[N_DOF..],
-            &self.rail_loads,
-            &mut a[N_DOF..],
-        );
+    }
+
+    /// Forget the memo of the last contact evaluations (after trial evaluations whose contacts
+    /// the caller put back: the memo may hold the trials').
+    pub(crate) fn forget_contact_memo(&mut self) {
+        self.memo = [None; 4];
     }
 }
 

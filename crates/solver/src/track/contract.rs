@@ -3,7 +3,7 @@
 //! the rails' motion under the wheels as output. The glue (`system.rs`) sees a track only through
 //! this trait.
 
-use super::ballasted::{BallastedTrack, NewmarkParams};
+use super::ballasted::{BallastedTrack, NewmarkParams, RingReceptance};
 use super::{PerWheel, RailLoad, RailMotion};
 
 /// A track under the vehicle.
@@ -72,6 +72,13 @@ pub trait Track: std::fmt::Debug + Send + Sync {
         a: &mut [f64],
         dloads: &PerWheel<RailLoad>,
     );
+
+    /// The step receptance of both rings at the wheel points at `t`
+    /// ([`BallastedTrack::step_receptance`]); `None` for a track that does not move or before
+    /// [`Self::set_implicit`].
+    fn step_receptance(&self, _t: f64) -> Option<[RingReceptance; 2]> {
+        None
+    }
 }
 
 impl Clone for Box<dyn Track> {
@@ -220,5 +227,9 @@ impl Track for BallastedTrack {
         dloads: &PerWheel<RailLoad>,
     ) {
         self.newmark_correct(t_next, q, v, a, dloads);
+    }
+
+    fn step_receptance(&self, t: f64) -> Option<[RingReceptance; 2]> {
+        BallastedTrack::step_receptance(self, t)
     }
 }

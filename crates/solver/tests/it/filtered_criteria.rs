@@ -255,15 +255,14 @@ fn the_step_from_the_evaluation_is_the_validated_one_and_respects_the_stability_
     }
     let low = step(&raw(TrackKind::Ballasted), 60.0, Integrator::Zhai);
     assert!((low - 1e-4 / 3.0).abs() < 1e-15, "{low}");
-    let staggered = step(&raw(TrackKind::Ballasted), 300.0, Integrator::NewmarkTrack);
+    // `newmark-track`: its limit (the vehicle's, ≈ 8.8e-4 s) allows the default step, which
+    // `auto` keeps (no accuracy table accepts a larger one yet).
+    let implicit = step(&raw(TrackKind::Ballasted), 300.0, Integrator::NewmarkTrack);
     let limit = xwind_solver::stability_limit_for(
         &raw(TrackKind::Ballasted),
         &at(300.0),
         Integrator::NewmarkTrack,
     )
     .unwrap();
-    assert!(
-        staggered <= limit && staggered > 0.5 * limit,
-        "{staggered} vs {limit}"
-    );
+    assert!(implicit == 1e-4 && limit > 5e-4, "{implicit} vs {limit}");
 }

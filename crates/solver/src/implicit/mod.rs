@@ -1,34 +1,38 @@
 //! Faster integrators beside the paper's explicit one (SPEC §3.5, issue 21 part 2): the choice
-//! [`Integrator`] and the staggered step of [`Integrator::NewmarkTrack`].
+//! [`Integrator`] and the step of [`Integrator::NewmarkTrack`].
 //!
-//! # `newmark-track` (stage 1)
+//! # `newmark-track` (stages 1 and 3)
 //! The vehicle stays on Zhai's method (ψ = φ = 1/2, [`crate::integrator`]); the track alone is
 //! integrated by Newmark's average acceleration method (γ = 1/2, β = 1/4, unconditionally stable)
 //! at its physical masses ([`crate::track::ballasted::Inertia::Physical`]: no mass scaling of the
 //! quasi-static band, no conditioning raise), factorised once per model and step
-//! (`track/ballasted/newmark.rs`). The wheel–rail contact stays explicit and staggered: one
-//! evaluation of the coupled system per step at the new state, as with Zhai.
+//! (`track/ballasted/newmark.rs`). The wheel–rail contact is implicit in the rail (stage 3,
+//! [`contact`]): its forces at t_{n+1} are solved at the rail state they produce.
 //!
 //! NOTE (time level of the loads): Newmark's step to t_{n+1} needs the wheel loads f_{n+1}, which
 //! depend on the rail state being solved for. One step here:
 //! 1. the vehicle's coordinates to t_{n+1} by Zhai's formulas (explicit, from a_n and a_{n−1});
 //! 2. a trial track step with the loads linearly extrapolated, f̃ = 2·F_n − F_{n−1} (F_n: the loads
 //!    of the evaluation at t_n; the first step takes F_0);
-//! 3. one evaluation of the coupled system at t_{n+1} with the vehicle's new state and the trial
-//!    rail state: contact forces F_{n+1}, vehicle accelerations a_{n+1};
+//! 3. the contact forces F_{n+1} at the vehicle's new state, solved (Newton, [`contact`]) with the
+//!    rail at the trial state moved by the step receptance times F_{n+1} − f̃ (stage 1: one
+//!    evaluation at the trial rail state, the "staggered" step); the vehicle accelerations
+//!    a_{n+1} from the same final evaluation;
 //! 4. the track step corrected to the loads F_{n+1} (the step is linear in them:
 //!    Δa = S⁻¹·(F_{n+1} − f̃), no new internal forces).
 //!
 //! The vehicle and the track thus see the same loads F_{n+1} (momentum is exchanged exactly), and
-//! the rail position the contact saw differs from the final one by the step receptance times
-//! F_{n+1} − f̃, which is second order in Δt. Why not simpler: with f_{n+1} = F_n the trapezoidal
+//! the rail position the contact saw differs from the final one by the step receptance times the
+//! residual of the contact equation (stage 1: times F_{n+1} − f̃, second order in Δt). Why the
+//! extrapolation and the correction (stage 1): with f_{n+1} = F_n the trapezoidal
 //! load of the step, (F_{n−1} + F_n)/2, lags by one step, a negative damping −k_H·Δt on the stiff
 //! Hertz spring (≈ −1.5e5 N·s/m at 1e-4 s, more than the fastener damping) that grows at every
 //! step size; with f_{n+1} = 2F_n − F_{n−1} alone (no correction) the rail point mass on the
 //! Hertz spring grows slowly at every step size too (measured: unstable at 3.3e-5 s over 1.7 s).
-//! With the correction the scheme is stable below [`staggered_limit`]: half Zhai's explicit
-//! limit for the contact spring and the creep damping on the (now physical, lighter) rail point
-//! mass. Cost per step: one contact evaluation, one internal-force evaluation of the track and two
+//! With the correction the stage-1 scheme was stable below half Zhai's explicit limit for the
+//! contact spring and the creep damping on the (now physical, lighter) rail point mass
+//! (6.44e-5 s at 300 km/h); with the contact implicit the limit is the vehicle's,
+//! [`implicit_contact_limit`]. Stage-1 cost per step: one contact evaluation, one internal-force evaluation of the track and two
 //! block solves (the correction's on the rail columns only). Measured (callgrind, 300 km/h,
 //! 20 m/s, Δt = 5e-5 s, 14 000 steps): 319 k instructions per step, of which the trial track step
 //! 131 k (its block solve 80 k, internal forces 21 k), the correction 78 k (its solve 66 k) and
@@ -46,12 +50,15 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::InputError;
-use crate::integrator::{update, Dynamics, Zhai, ZhaiState};
+use crate::integrator::{update, Zhai, ZhaiState};
 use crate::model::Model;
 use crate::scenario::Scenario;
 use crate::system::CoupledSystem;
 use crate::track::{PerWheel, RailLoad};
 use crate::vehicle::N_DOF;
+
+pub mod contact;
+pub use contact::{ContactSolve, ContactSolveStats};
 
 /// The time integration of a run (`simulation.integrator`, `--integrator`).
 #[derive(
@@ -64,8 +71,8 @@ pub enum Integrator {
     #[default]
     Zhai,
     /// The vehicle on Zhai's method, the track on Newmark's average acceleration method at
-    /// physical masses, the contact explicit and staggered (trial loads extrapolated, corrected to
-    /// the contact at the trial state).
+    /// physical masses, the contact implicit in the rail (its forces solved at the rail state
+    /// they produce, [`contact`]).
     NewmarkTrack,
     /// Zhai's method for the whole system on the track at physical masses (no mass raise): the
     /// explicit reference of the physical-mass model (its stability limit is set by the fastest
@@ -125,25 +132,25 @@ impl std::str::FromStr for Integrator {
     }
 }
 
-/// Largest stable step of the staggered contact ([`StaggeredNewmark`]) for a contact of angular
-/// frequency ω (Hertz spring on the rail point mass) and damping rate λ (creep damping on the
-/// rail), s: Δt < 1/(λ + √(λ² + ω²)), i.e. (ωΔt)² + 2λΔt < 1 — half of
-/// [`zhai_limit`](crate::integrator::zhai_limit).
+/// Largest stable step of [`NewmarkTrackStep`] for a wheel of contact frequency ω (its Hertz
+/// springs on the wheelset's mass, rail held) and damping rate λ (its creep dampers), s: Zhai's
+/// own limit, Δt < 2/(λ + √(λ² + ω²)), i.e. (ωΔt)²/4 + λΔt < 1.
 ///
-/// NOTE: for a rail point mass on the contact alone, f = −k·u − c·u̇ (ω² = k/m, λ = c/m), the
-/// step of [`StaggeredNewmark`] (trial with the extrapolated load, contact at the trial state,
-/// correction) is a linear map of (u_n, v_n, a_n, F_{n−1}); iterating it numerically, it stays
-/// bounded for ωΔt < 1.00 (λ = 0) and λΔt < 0.503 (ω = 0), and for (ωΔt, λΔt) = (0.3, 0.458),
-/// (0.5, 0.379), (0.7, 0.258), (0.9, 0.098), within 2 % of (1 − (ωΔt)²)/2 = λΔt: the bound
-/// above. Zhai's method on the same oscillator is stable to twice the step. The rail's own
-/// track stiffness, integrated implicitly, only raises the bound. The test
-/// `staggered_limit_holds_on_both_sides` checks it.
-pub fn staggered_limit(omega: f64, lambda: f64) -> f64 {
-    0.5 * crate::integrator::zhai_limit(omega, lambda)
+/// NOTE (derivation): with the contact implicit in the rail, the only explicit part of the step
+/// is the vehicle on Zhai's method; the rail, on Newmark's average acceleration under a contact
+/// solved at its own new state, is unconditionally stable. For a wheel mass m_w on the contact
+/// (spring k, damper c) over a rail mass m_r on a track spring k_t, the wheel sees per step the
+/// contact in series with the rail's step compliance, a stiffness below k: the bound of the
+/// rigid rail, ω² = k/m_w, λ = c/m_w, is the limit as m_r, k_t → ∞ and conservative otherwise.
+/// Iterating that two-mass step numerically (test `implicit_contact_limit_holds_on_both_sides`):
+/// bounded at 0.95× and unbounded at 1.05× the bound on a held rail, for the spring alone, the
+/// damper alone and both, and bounded at 0.95× on the default track's light rail point mass.
+pub fn implicit_contact_limit(omega: f64, lambda: f64) -> f64 {
+    crate::integrator::zhai_limit(omega, lambda)
 }
 
-/// [`crate::stability_limit_s`] for an integrator: with the track implicit, the explicit contact
-/// and creep terms of [`staggered_limit`] on the track's physical point masses.
+/// [`crate::stability_limit_s`] for an integrator: with the track implicit, the contact and creep
+/// terms of [`implicit_contact_limit`] on the wheelset.
 pub fn stability_limit_for(
     model: &Model,
     scenario: &Scenario,
@@ -162,31 +169,37 @@ pub fn default_time_step_for(
     stability_limit_for(model, scenario, integrator).map(crate::simulate::default_step_below)
 }
 
-/// The staggered step of [`Integrator::NewmarkTrack`]; its only state is the previous loads.
-#[derive(Debug, Clone, Default)]
-pub struct StaggeredNewmark {
+/// The step of [`Integrator::NewmarkTrack`] (module docs): its state is the previous loads and
+/// the contact equation's solver.
+#[derive(Debug, Clone)]
+pub struct NewmarkTrackStep {
     /// Wheel loads of the evaluation before the last (F_{n−1}), once there is one.
     prev_loads: Option<PerWheel<RailLoad>>,
+    /// The contact equation's solver (its Jacobian and counts).
+    pub contact: ContactSolve,
 }
 
-impl StaggeredNewmark {
-    /// Prepare `sys` (its track must have been built with physical masses) for the staggered step
-    /// with step `zhai.dt`: factorises the track's Newmark matrix and stops the system's
-    /// evaluation from computing explicit track accelerations. Call after [`Zhai::start`] (whose
-    /// evaluation gives the track's initial accelerations a_0 = M⁻¹(f_0 − K·q_0 − C·v_0)).
-    pub fn new(zhai: &Zhai, sys: &mut CoupledSystem) -> Result<StaggeredNewmark, String> {
+impl NewmarkTrackStep {
+    /// Prepare `sys` (its track must have been built with physical masses) for the step with
+    /// step `zhai.dt`: factorises the track's Newmark matrix and stops the system's evaluation
+    /// from computing explicit track accelerations. Call after [`Zhai::start`] (whose evaluation
+    /// gives the track's initial accelerations a_0 = M⁻¹(f_0 − K·q_0 − C·v_0)).
+    pub fn new(zhai: &Zhai, sys: &mut CoupledSystem) -> Result<NewmarkTrackStep, String> {
         sys.track.set_implicit(zhai.dt)?;
         sys.track_implicit = true;
-        Ok(StaggeredNewmark::default())
+        Ok(NewmarkTrackStep {
+            prev_loads: None,
+            contact: ContactSolve::new(),
+        })
     }
 
-    /// The staggered step for a run with `integrator` (`None` for Zhai's method), set up after
+    /// The step for a run with `integrator` (`None` for Zhai's method), set up after
     /// [`Zhai::start`] as in [`Self::new`].
     pub(crate) fn for_run(
         integrator: Integrator,
         zhai: &Zhai,
         sys: &mut CoupledSystem,
-    ) -> Result<Option<StaggeredNewmark>, InputError> {
+    ) -> Result<Option<NewmarkTrackStep>, InputError> {
         if !integrator.implicit_track() {
             return Ok(None);
         }
@@ -196,12 +209,14 @@ impl StaggeredNewmark {
     }
 
     /// Advance one step (module docs): vehicle coordinates and auxiliary states by Zhai's
-    /// formulas, a trial track step under the extrapolated loads, one evaluation of the coupled
-    /// system at the new vehicle state and the trial rail state (rail motion → contact → vehicle
-    /// accelerations), and the track step corrected to the loads of that evaluation.
+    /// formulas, a trial track step under the extrapolated loads, the contact equation solved at
+    /// the new vehicle state with the rail through the step receptance ([`contact`]), the
+    /// vehicle's accelerations from its final evaluation and the track step corrected to its
+    /// loads.
     ///
-    /// NOTE: the rail motion and loads stored in `sys` after the step are those of the evaluation
-    /// (at the trial rail state); the track coordinates in `s` are the corrected ones.
+    /// NOTE: the rail motion and loads stored in `sys` after the step are those of the final
+    /// evaluation; the track coordinates in `s` are the corrected ones (their rail motion at
+    /// the wheel points differs from the stored one by R times the final residual).
     pub fn step(&mut self, zhai: &Zhai, sys: &mut CoupledSystem, s: &mut ZhaiState) {
         let h = zhai.dt;
         let (psi, phi) = if s.steps == 0 {
@@ -251,24 +266,31 @@ impl StaggeredNewmark {
         a[N_DOF..].copy_from_slice(&a_prev[N_DOF..]);
         s.t += h;
         s.steps += 1;
-        sys.eval(s.t, &s.q, &s.v, &s.y, &mut s.a, &mut s.ydot);
-        {
-            let mut df = sys.rail_loads;
-            for (dw, fw) in df.iter_mut().zip(&f) {
-                for (ds, fs) in dw.iter_mut().zip(fw) {
-                    ds.fy -= fs.fy;
-                    ds.fz -= fs.fz;
-                    ds.mx -= fs.mx;
-                }
+        sys.update_rail_motion(s.t, &s.q, &s.v);
+        let base = sys.vehicle_forces(s.t, &s.q, &s.v, &s.y, &mut s.ydot);
+        // The step counts as one evaluation for the scan interval; its iterations all scan.
+        sys.next_contact_scan();
+        // Newmark's velocity per unit displacement of a load change: γ/(βh).
+        let cv = 0.5 / (0.25 * h);
+        let force = self
+            .contact
+            .solve(sys, &s.q[..N_DOF], &s.v[..N_DOF], base, &f, cv, s.t);
+        sys.vehicle_accelerations(s.t, force, &mut s.a);
+        let mut df = sys.rail_loads;
+        for (dw, fw) in df.iter_mut().zip(&f) {
+            for (ds, fs) in dw.iter_mut().zip(fw) {
+                ds.fy -= fs.fy;
+                ds.fz -= fs.fz;
+                ds.mx -= fs.mx;
             }
-            sys.track.implicit_correct(
-                s.t,
-                &mut s.q[N_DOF..],
-                &mut s.v[N_DOF..],
-                &mut s.a[N_DOF..],
-                &df,
-            );
         }
+        sys.track.implicit_correct(
+            s.t,
+            &mut s.q[N_DOF..],
+            &mut s.v[N_DOF..],
+            &mut s.a[N_DOF..],
+            &df,
+        );
     }
 }
 
@@ -276,23 +298,30 @@ impl StaggeredNewmark {
 mod tests {
     use super::*;
 
-    /// The staggered step on a rail point mass (m = 1) on the contact alone, f = −ω²u − λu̇, in
-    /// the order of [`StaggeredNewmark::step`]: trial with 2F_n − F_{n−1}, contact at the trial
-    /// state, correction (Newmark γ = 1/2, β = 1/4). From u = 1, u̇ = 1/h: the largest |u| + h·|u̇|
-    /// over the steps.
-    fn peak(omega: f64, lambda: f64, h: f64, steps: usize) -> f64 {
-        let (mut u, mut v) = (1.0, 1.0 / h);
-        let mut a = -omega * omega * u - lambda * v;
-        let (mut f_now, mut f_prev) = (a, a);
+    /// The step of [`NewmarkTrackStep`] on a wheel (mass 1, Zhai's method) on the contact
+    /// (f = ω²·(u_w − u_r) + λ·(u̇_w − u̇_r) on the rail) over a rail of mass `mr` on a track
+    /// spring `kt` (Newmark γ = 1/2, β = 1/4, the contact solved at the rail's new state, exact
+    /// for this linear contact). From u_w = 1, u̇_w = 1/h: the largest |u_w| + h·|u̇_w| over the
+    /// steps (infinite once past 1e12).
+    fn peak(omega: f64, lambda: f64, mr: f64, kt: f64, h: f64, steps: usize) -> f64 {
+        let (k, c) = (omega * omega, lambda);
+        let (mut uw, mut vw) = (1.0, 1.0 / h);
+        let (mut ur, mut vr, mut ar) = (0.0, 0.0, 0.0);
+        let mut aw = -k * uw - c * vw;
+        let mut aw_prev = aw;
         let mut peak: f64 = 2.0;
-        for _ in 0..steps {
-            let (us, vs) = (u + h * v + 0.25 * h * h * a, v + 0.5 * h * a);
-            let trial = 2.0 * f_now - f_prev;
-            let (u0, v0) = (us + 0.25 * h * h * trial, vs + 0.5 * h * trial);
-            let f = -omega * omega * u0 - lambda * v0;
-            (u, v, a) = (us + 0.25 * h * h * f, vs + 0.5 * h * f, f);
-            (f_prev, f_now) = (f_now, f);
-            peak = peak.max(u.abs() + h * v.abs());
+        for n in 0..steps {
+            let (psi, phi) = if n == 0 { (0.0, 0.0) } else { (0.5, 0.5) };
+            uw += h * vw + (0.5 + psi) * h * h * aw - psi * h * h * aw_prev;
+            vw += (1.0 + phi) * h * aw - phi * h * aw_prev;
+            let (us, vs) = (ur + h * vr + 0.25 * h * h * ar, vr + 0.5 * h * ar);
+            ar = (k * (uw - us) + c * (vw - vs) - kt * us)
+                / (mr + (k + kt) * 0.25 * h * h + c * 0.5 * h);
+            (ur, vr) = (us + 0.25 * h * h * ar, vs + 0.5 * h * ar);
+            let f = k * (uw - ur) + c * (vw - vr);
+            aw_prev = aw;
+            aw = -f;
+            peak = peak.max(uw.abs() + h * vw.abs());
             if !peak.is_finite() || peak > 1e12 {
                 return f64::INFINITY;
             }
@@ -301,19 +330,21 @@ mod tests {
     }
 
     #[test]
-    fn staggered_limit_holds_on_both_sides() {
-        // Hertz spring alone, creep damping alone, and both (the rail under a wheel at 300 km/h:
-        // ω ≈ 1e4 rad/s, λ ≈ 7800 1/s): bounded at 0.95 × the limit, unbounded at 1.05 ×.
+    fn implicit_contact_limit_holds_on_both_sides() {
+        // A held rail (mass and track spring 1e12 times the wheel's): bounded at 0.95 × the
+        // limit, unbounded at 1.05 ×, for the spring alone, the damper alone and both (the
+        // wheelset at 300 km/h: ω ≈ 1350 rad/s, λ ≈ 130 1/s).
+        let held = (1e12, 1e12 * 1.4e6);
         for (w, lambda) in [
             (1.0, 0.0),
             (0.0, 1.0),
             (1.0, 0.5),
             (0.5, 3.0),
-            (1.0e4, 7.8e3),
+            (1350.0, 130.0),
         ] {
-            let h = staggered_limit(w, lambda);
-            let inside = peak(w, lambda, 0.95 * h, 20_000);
-            let beyond = peak(w, lambda, 1.05 * h, 20_000);
+            let h = implicit_contact_limit(w, lambda);
+            let inside = peak(w, lambda, held.0, held.1, 0.95 * h, 20_000);
+            let beyond = peak(w, lambda, held.0, held.1, 1.05 * h, 20_000);
             assert!(
                 inside < 100.0,
                 "(ω, λ) = ({w}, {lambda}): 0.95·limit grows to {inside}"
@@ -322,6 +353,19 @@ mod tests {
                 beyond > 1e6,
                 "(ω, λ) = ({w}, {lambda}): 1.05·limit stays at {beyond}"
             );
+        }
+        // A light rail on a soft track (the default: rail point mass ≈ 1/15 of a wheelset's
+        // half, track ≈ 1/20 of the Hertz spring, per unit wheel mass) and a heavy one: the
+        // rail only softens the contact the wheel sees, stable at 0.95 × the bound.
+        for (mr, kt) in [(0.07, 0.05 * 1350.0 * 1350.0), (10.0, 1350.0 * 1350.0)] {
+            for lambda in [0.0, 130.0] {
+                let h = implicit_contact_limit(1350.0, lambda);
+                let inside = peak(1350.0, lambda, mr, kt, 0.95 * h, 20_000);
+                assert!(
+                    inside < 100.0,
+                    "rail ({mr}, {kt}), λ {lambda}: grows to {inside}"
+                );
+            }
         }
     }
 }
