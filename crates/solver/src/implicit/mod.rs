@@ -72,7 +72,7 @@ pub enum Integrator {
     Zhai,
     /// The vehicle on Zhai's method, the track on Newmark's average acceleration method at
     /// physical masses, the contact implicit in the rail (its forces solved at the rail state
-    /// they produce, [`contact`]).
+    /// they produce).
     NewmarkTrack,
     /// Zhai's method for the whole system on the track at physical masses (no mass raise): the
     /// explicit reference of the physical-mass model (its stability limit is set by the fastest
