@@ -23,6 +23,14 @@
 //! every term of the contact (two-point and flange contacts, the strip law, saturation, the
 //! lever arms) without touching its code, and at one refresh per many steps they cost little.
 //!
+//! NOTE (measured, 300 km/h, 90°; reference Zhai at 5e-5 s on the conditioned track, and
+//! `zhai-physical` at 1.25e-5 s on this physical-mass model): at 5e-5 s, 2.0 evaluations per step
+//! (2.15 at 35 m/s), ≈ 540 k instructions per step (callgrind); at 30 m/s (wheel lift) every
+//! criterion within 0.3 % of Zhai's up to the stability limit, 8.77e-4 s; at 20 m/s the
+//! single-sample peaks of the L/V family (a wheel whose contact point jumps between two basins)
+//! within 1.1 % of `zhai-physical` at 5e-5 s but 4–17 % low from 1e-4 s up, every other
+//! criterion within 0.25 %. So `--dt-s auto` keeps the default step for `newmark-track`.
+//!
 //! NOTE (active set): none is needed explicitly. A lifted wheel has G = 0 and a zero block of A;
 //! a point that comes into or out of contact during the iteration changes G and, through the
 //! slow-convergence rule, A. With the Hertz law (C¹ at δ = 0) Newton converges through it.
@@ -54,7 +62,10 @@ pub const MAX_ITERATIONS: usize = 20;
 pub const RESIDUAL_TOLERANCE: f64 = 1e-6;
 
 /// The Jacobian is refreshed when an iteration reduces the residual by less than this factor.
-pub const SLOW_CONVERGENCE: f64 = 0.25;
+/// Measured (`xwind bench --integrator newmark-track --duration-s 0.5`, 20 m/s): at Δt = 8.77e-4 s
+/// 0.05 takes 3.5 evaluations per step and 19 Jacobians, 0.25 took 5.0 and 5 (a refresh, three
+/// trial evaluations, costs less than an iteration, which scans); at 5e-5 s both 2.0.
+pub const SLOW_CONVERGENCE: f64 = 0.05;
 
 /// Halvings of a Newton step that did not reduce the residual, at most, before it is taken.
 const MAX_HALVINGS: usize = 4;

@@ -68,7 +68,8 @@ fn a_short_coupled_run_agrees_with_the_explicit_reference() {
 fn every_step_solves_its_contact_equation() {
     // The contact forces of every step satisfy F = G(rail at ũ + R·(F − f̃)) to the solver's
     // tolerance (1e-6 of the static wheel load, `implicit::contact::RESIDUAL_TOLERANCE`), in few
-    // Newton iterations (measured on this run: 2.0 evaluations per step, 2 Jacobians).
+    // Newton iterations (measured by `xwind bench --integrator newmark-track --dt-s 5e-5
+    // --duration-s 0.5` at 20 m/s: 2.0 evaluations per step, 2 Jacobians in 14 000 steps).
     let out = outcome(Integrator::NewmarkTrack, 5e-5);
     let c = out.work.contact_solve;
     let p0 = out.summary.static_loads.wheel_load_n[0];
