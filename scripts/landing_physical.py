@@ -7,12 +7,14 @@ The default integrator (`zhai`) runs the ballasted track with the harmonics beyo
 Nyquist wavelength mass-scaled and the rail's fastest blocks conditioned, so that Zhai's method
 is stable at 1e-4 s (`crates/solver/src/track/ballasted/mod.rs`, module docs). `zhai-physical`
 runs the same method on the physical masses (stable below ≈ 4.3e-5 s at 300 km/h);
-`newmark-track` integrates the physical-mass track implicitly (stable below ≈ 6.4e-5 s). For each
+`newmark-track` integrates the physical-mass track and the contact implicitly (stable below
+≈ 8.8e-4 s at 300 km/h; the vehicle sets the limit). For each
 case it prints every criterion and the largest normal force per integrator at three halvings of
 Δt, the change per halving and whether it is monotone, and the spread when the wind moves by
 1e-5 m/s at the middle step (the run's own sensitivity).
 
 Usage: scripts/landing_physical.py [--binary target/release/xwind] [--case 300,90,35 ...]
+                                   [--model FILE] (e.g. a model with "contact": {"normal_law": "strip"})
 Only the standard library is used. Time: about 4 min per case on 2 cores.
 """
 import argparse
@@ -24,12 +26,12 @@ import sys
 STEPS = {
     "zhai": [1e-4, 5e-5, 2.5e-5],
     "zhai-physical": [2.5e-5, 1.25e-5, 6.25e-6],
-    "newmark-track": [5e-5, 2.5e-5, 1.25e-5],
+    "newmark-track": [1e-4, 5e-5, 2.5e-5],
 }
 
 
-def run(binary, speed, angle, wind, integrator, dt):
-    cmd = [binary, "simulate", "--track", "ballasted", "--speed-kmh", str(speed),
+def run(binary, model, speed, angle, wind, integrator, dt):
+    cmd = [binary, "simulate"] + (["--model", model] if model else []) + ["--track", "ballasted", "--speed-kmh", str(speed),
            "--angle-deg", str(angle), "--wind-ms", repr(wind), "--integrator", integrator,
            "--dt-s", repr(dt), "--json"]
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -55,13 +57,14 @@ def main():
     ap.add_argument("--binary", default="target/release/xwind")
     ap.add_argument("--case", action="append", help="speed_kmh,angle_deg,wind_ms")
     ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--model", help="model file (JSON, as `xwind model show` prints)")
     a = ap.parse_args()
     cases = [tuple(float(x) for x in c.split(",")) for c in (a.case or ["300,90,35"])]
     for speed, angle, wind in cases:
         jobs = [(i, dt, wind) for i, dts in STEPS.items() for dt in dts]
         jobs += [(i, dts[1], wind + 1e-5) for i, dts in STEPS.items()]
         with concurrent.futures.ThreadPoolExecutor(a.jobs) as ex:
-            rows = list(ex.map(lambda j: run(a.binary, speed, angle, j[2], j[0], j[1]), jobs))
+            rows = list(ex.map(lambda j: run(a.binary, a.model, speed, angle, j[2], j[0], j[1]), jobs))
         got = dict(zip(jobs, rows))
         for integrator, dts in STEPS.items():
             title = f"{speed:g} km/h, {angle:g}°, {wind:g} m/s, ballasted track, `{integrator}`"
