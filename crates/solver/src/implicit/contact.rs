@@ -43,7 +43,7 @@
 //! axle sum 0.4774, Nadal 0.3252, bogie side 0.2978): with the iterations after the first
 //! tracking, 0.4031, 0.3050, 0.2575 (and 0.3951, 0.3049, 0.2545 at 2.5e-5 s: not a step error);
 //! scanning in every iteration, 0.4770, 0.3258, 0.2945. The step still counts as one
-//! evaluation of the system for the scan interval ([`CoupledSystem::contact_forces`] of the
+//! evaluation of the system for the scan interval (`CoupledSystem::contact_forces` of the
 //! default path is not used), so `contact_scan_every` does not apply to `newmark-track`.
 
 use nalgebra::{SMatrix, SVector};
