@@ -28,9 +28,11 @@ DTS = [1e-4, 5e-5, 2.5e-5]
 WHEELS = [f"w{a}{s}" for a in range(1, 5) for s in "LR"]
 
 
-def run(binary, speed, angle, wind, track, dt, out=None):
+def run(binary, speed, angle, wind, track, dt, out=None, extra=()):
+    """Every criterion and the largest normal force (kN) of one `xwind simulate --json` run, and
+    the static wheel loads; `extra`: more arguments (e.g. `--integrator`, `--model`)."""
     cmd = [binary, "simulate", "--speed-kmh", str(speed), "--angle-deg", str(angle),
-           "--wind-ms", repr(wind), "--track", track, "--dt-s", repr(dt), "--json"]
+           "--wind-ms", repr(wind), "--track", track, "--dt-s", repr(dt), "--json", *extra]
     if out:
         cmd += ["--out", out, "--history-interval-s", repr(dt)]
     p = subprocess.run(cmd, capture_output=True, text=True)

@@ -19,9 +19,8 @@ Only the standard library is used. Time: about 4 min per case on 2 cores.
 """
 import argparse
 import concurrent.futures
-import json
-import subprocess
-import sys
+
+import landing_dt  # the same directory: its `run` builds and reads one `simulate --json`
 
 STEPS = {
     "zhai": [1e-4, 5e-5, 2.5e-5],
@@ -31,21 +30,8 @@ STEPS = {
 
 
 def run(binary, model, speed, angle, wind, integrator, dt):
-    cmd = [binary, "simulate"] + (["--model", model] if model else []) + ["--track", "ballasted", "--speed-kmh", str(speed),
-           "--angle-deg", str(angle), "--wind-ms", repr(wind), "--integrator", integrator,
-           "--dt-s", repr(dt), "--json"]
-    p = subprocess.run(cmd, capture_output=True, text=True)
-    if p.returncode != 0:
-        sys.exit(f"{' '.join(cmd)} failed: {p.stderr}")
-    d = json.loads(p.stdout)
-    row = {}
-    for k, c in d["criteria"].items():
-        if "value" in c:
-            row[k] = c["value"]
-        else:
-            row[k + " max"] = c["max"]
-    row["max normal force kN"] = d["peaks"]["max_normal_force_n"] / 1e3
-    return row
+    extra = ["--integrator", integrator] + (["--model", model] if model else [])
+    return landing_dt.run(binary, speed, angle, wind, "ballasted", dt, extra=extra)[0]
 
 
 def pct(a, b):

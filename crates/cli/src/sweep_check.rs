@@ -13,7 +13,7 @@ pub const RUNS_PER_POINT: (f64, f64) = (19.0, 23.0);
 
 /// Wall time of one default run (3.2 s simulated at Δt = 1e-4 s) on one thread of the 2-core
 /// development machine, s: ballasted track 0.45 s, rigid 0.22 s (`xwind bench`; README).
-fn seconds_per_run(spec: &SweepSpec) -> f64 {
+fn seconds_per_run(spec: &SweepSpec, below: &[(f64, f64)]) -> f64 {
     let base = match spec.model.track.kind {
         TrackKind::Ballasted => 0.45,
         TrackKind::Rigid => 0.22,
@@ -23,19 +23,17 @@ fn seconds_per_run(spec: &SweepSpec) -> f64 {
     // stability limit).
     let speeds = &spec.grid.vehicle_speed_kmh;
     let dt = sim.dt_s.seconds(&spec.model, sim.integrator);
-    let below = spec.steps_below_limit();
-    let steps: f64 = speeds
+    let steps_per_s: f64 = speeds
         .iter()
         .map(|v| 1.0 / below.iter().find(|(b, _)| b == v).map_or(dt, |&(_, d)| d))
         .sum::<f64>()
         / speeds.len().max(1) as f64;
-    base * (sim.wind_entry_s + sim.duration_s) / 3.2 * (1e-4 * steps)
+    base * (sim.wind_entry_s + sim.duration_s) / 3.2 * (1e-4 * steps_per_s)
 }
 
 /// What `"dt_s": "auto"` takes, in words: the evaluation's step, and the speeds whose stability
-/// limit is below it with their steps.
-fn auto_step_words(spec: &SweepSpec) -> String {
-    let below = spec.steps_below_limit();
+/// limit is below it with their steps (`below`, [`SweepSpec::steps_below_limit`]).
+fn auto_step_words(below: &[(f64, f64)]) -> String {
     if below.is_empty() {
         return String::from(" (auto: the step of the evaluation)");
     }
@@ -83,7 +81,9 @@ pub fn report(spec: &SweepSpec, file: &Path, jobs: usize) {
         outln!("  nothing was run; the results folder was not touched");
         return;
     }
-    let per_run = seconds_per_run(spec);
+    // Each speed below the limit builds the model once to find its step: worked out once here.
+    let below = spec.steps_below_limit();
+    let per_run = seconds_per_run(spec, &below);
     outln!(
         "  grid: {ns} vehicle speed(s) × {na} attack angle(s) = {points} grid points, {} track, Δt = {} s{}, {} s simulated per run",
         match spec.model.track.kind {
@@ -94,7 +94,7 @@ pub fn report(spec: &SweepSpec, file: &Path, jobs: usize) {
             .dt_s
             .seconds(&spec.model, spec.simulation.integrator),
         match spec.simulation.dt_s {
-            xwind_sweep::TimeStep::Auto(_) => auto_step_words(spec),
+            xwind_sweep::TimeStep::Auto(_) => auto_step_words(&below),
             xwind_sweep::TimeStep::Seconds(_) => String::new(),
         },
         spec.simulation.wind_entry_s + spec.simulation.duration_s
